@@ -1,0 +1,119 @@
+"""Transport functions of Table tab:subfunctions and the radial distribution function g(ν).
+
+Every function here is written once with ``+ - * / **`` only, so that it evaluates equally on
+numpy arrays and on :class:`~coefficients.jets.Jet` Taylor series (which is how Appendix
+ap:Taylor's coefficients are obtained exactly). The restitution coefficient ``e`` may be an
+array broadcasting against ν.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TypeVar
+
+import numpy as np
+
+from .jets import Jet
+
+Value = TypeVar("Value", np.ndarray, float, Jet)
+RadialDistribution = Callable[[Value], Value]
+
+SQRT_2PI = np.sqrt(2.0 * np.pi)
+SQRT_PI_2 = np.sqrt(np.pi / 2.0)
+
+
+def g_henderson(nu: Value) -> Value:
+    """Henderson's contact value for hard disks, eq:radial: g = (1 − 7ν/16)/(1 − ν)².
+
+    Valid for ν < 0.7 (the paper's default). Equivalent to the equation of state
+    Z = (1 + ν²/8)/(1 − ν)² through Z = 1 + 2νg.
+    """
+    return (1.0 - 7.0 * nu / 16.0) / (1.0 - nu) ** 2
+
+
+def g_scaled_particle(nu: Value) -> Value:
+    """Scaled-particle theory for hard disks: g = (1 − ν/2)/(1 − ν)².
+
+    Helfand, Frisch & Lebowitz, J. Chem. Phys. 34, 1037 (1961): Z = 1/(1 − ν)², with
+    Z = 1 + 2νg. A published alternative to :func:`g_henderson`, slightly larger at contact.
+    """
+    return (1.0 - nu / 2.0) / (1.0 - nu) ** 2
+
+
+RADIAL_DISTRIBUTIONS: dict[str, RadialDistribution] = {
+    "henderson": g_henderson,
+    "scaled-particle": g_scaled_particle,
+}
+
+
+def p_star(nu: Value, e: np.ndarray | float, g: RadialDistribution) -> Value:
+    """Static pressure p*(ν) = ν[1 + (1 + e)νg]/2 (Table tab:subfunctions)."""
+    return 0.5 * nu * (1.0 + (1.0 + e) * nu * g(nu))
+
+
+def xi_star(nu: Value, e: np.ndarray | float, g: RadialDistribution) -> Value:
+    """Bulk viscosity ξ*(ν) = (1 + e)ν²g/√(2π) (Table tab:subfunctions)."""
+    return (1.0 + e) * nu * nu * g(nu) / SQRT_2PI
+
+
+def eta_star(nu: Value, e: np.ndarray | float, g: RadialDistribution) -> Value:
+    """Shear viscosity η*(ν) of Table tab:subfunctions."""
+    gv = g(nu)
+    return SQRT_PI_2 * (
+        1.0 / (gv * (7.0 - 3.0 * e))
+        + (1.0 + e) * (3.0 * e + 1.0) / (4.0 * (7.0 - 3.0 * e)) * nu
+        + ((1.0 + e) * (3.0 * e - 1.0) / (8.0 * (7.0 - 3.0 * e)) + 1.0 / np.pi)
+        * (1.0 + e)
+        * nu
+        * nu
+        * gv
+    )
+
+
+def kappa_star(
+    nu: Value, e: np.ndarray | float, g: RadialDistribution, form: str = "table"
+) -> Value:
+    """Heat conductivity κ*(ν).
+
+    ``form="table"`` is Table tab:subfunctions, 9(1 + e)(2e − 1)/(32(19 − 15e)) in the last
+    term; ``form="appendix"`` is eq:kappa of Appendix ap:scaling, with (1 + e)² there
+    (paper-notes item 2). The paper's text uses the table.
+    """
+    if form == "table":
+        restitution = 1.0 + e
+    elif form == "appendix":
+        restitution = (1.0 + e) ** 2
+    else:
+        msg = f"kappa form = {form!r} is not one of 'table', 'appendix'"
+        raise ValueError(msg)
+    gv = g(nu)
+    return SQRT_2PI * (
+        1.0 / (gv * (1.0 + e) * (19.0 - 15.0 * e))
+        + 3.0 * (2.0 * e * e + e + 1.0) / (8.0 * (19.0 - 15.0 * e)) * nu
+        + (9.0 * restitution * (2.0 * e - 1.0) / (32.0 * (19.0 - 15.0 * e)) + 1.0 / (4.0 * np.pi))
+        * (1.0 + e)
+        * nu
+        * nu
+        * gv
+    )
+
+
+def lambda_star(nu: Jet, e: np.ndarray | float, g: RadialDistribution) -> Jet:
+    """Density-gradient heat-flux coefficient λ*(ν) of Table tab:subfunctions.
+
+    It contains d(ν²g)/dν, so ``nu`` must be a :class:`Jet` (the result is one order shorter).
+    """
+    nu2g = nu * nu * g(nu)
+    short = nu.truncate(nu.order - 1)
+    prefactor = -SQRT_PI_2 * 3.0 * e * (1.0 - e) / (16.0 * (19.0 - 15.0 * e))
+    return prefactor * (4.0 / (short * g(short)) + 3.0 * (1.0 + e)) * nu2g.derivative()
+
+
+def theta0(
+    nu0: np.ndarray | float, e: np.ndarray | float, eps: np.ndarray | float, g: RadialDistribution
+) -> np.ndarray | float:
+    """Mean granular temperature of uniform shear, eq:theta0.
+
+    θ0 = √(π/2) ε² η*(ν0) / ((1 − e²) ν0² g(ν0)): viscous heating balances collisional loss.
+    """
+    return SQRT_PI_2 * eps**2 * eta_star(nu0, e, g) / ((1.0 - e**2) * nu0**2 * g(nu0))

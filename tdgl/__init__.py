@@ -1,0 +1,1 @@
+"""TDGL amplitude equations of sheared granular flow, as py-pde PDEs, with a fast solver."""
