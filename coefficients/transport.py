@@ -109,11 +109,23 @@ def lambda_star(nu: Jet, e: np.ndarray | float, g: RadialDistribution) -> Jet:
     return prefactor * (4.0 / (short * g(short)) + 3.0 * (1.0 + e)) * nu2g.derivative()
 
 
-def theta0(
+def theta0(nu0: np.ndarray | float, e: np.ndarray | float, g: RadialDistribution) -> np.ndarray:
+    """Mean granular temperature in the hydrodynamic limit: eq:theta0 with 1 − e² = ε².
+
+    θ0 = √(π/2) η*(ν0)/(ν0² g(ν0)). The paper scales 1 − e² = ε² "with the fixed θ0" right
+    after eq:theta0, and its 𝓛0 (c1, c2, c3 of eq:L0) carries ε² where the dissipation has
+    1 − e²: this θ0 is the one for which the printed 𝓛0 is the linearisation about a steady
+    state (docs/errata.md). The restitution coefficient e still enters through Table 1.
+    """
+    return SQRT_PI_2 * eta_star(nu0, e, g) / (nu0**2 * g(nu0))
+
+
+def theta0_unscaled(
     nu0: np.ndarray | float, e: np.ndarray | float, eps: np.ndarray | float, g: RadialDistribution
 ) -> np.ndarray | float:
-    """Mean granular temperature of uniform shear, eq:theta0.
+    """eq:theta0 read with e and ε independent: √(π/2) ε² η*(ν0)/((1 − e²) ν0² g(ν0)).
 
-    θ0 = √(π/2) ε² η*(ν0) / ((1 − e²) ν0² g(ν0)): viscous heating balances collisional loss.
+    The balance of viscous heating and collisional loss for the literal dissipation (1 − e²).
+    Combined with the printed 𝓛0 it is inconsistent unless 1 − e² = ε² (docs/errata.md).
     """
     return SQRT_PI_2 * eps**2 * eta_star(nu0, e, g) / ((1.0 - e**2) * nu0**2 * g(nu0))

@@ -1,0 +1,93 @@
+"""The uniform shear state φ0 = (ν0, εy, 0, θ0) and the numbers every later stage needs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .taylor import TaylorCoefficients, taylor_coefficients
+from .transport import RadialDistribution, theta0
+
+
+@dataclass(frozen=True)
+class BaseState:
+    """Parameters of the uniform shear state, broadcast to one common shape.
+
+    Args:
+        e: restitution coefficient.
+        nu0: mean area fraction ν0.
+        eps: dimensionless shear rate ε.
+        theta0: mean temperature, eq:theta0.
+        taylor: the Taylor coefficients of Appendix ap:Taylor.
+    """
+
+    e: np.ndarray
+    nu0: np.ndarray
+    eps: np.ndarray
+    theta0: np.ndarray
+    taylor: TaylorCoefficients
+
+    @classmethod
+    def build(
+        cls,
+        e: np.ndarray,
+        nu0: np.ndarray,
+        eps: np.ndarray,
+        g: RadialDistribution,
+        kappa_form: str = "table",
+    ) -> BaseState:
+        """Broadcast (e, ν0, ε), compute θ0 and the Taylor coefficients."""
+        e, nu0, eps = np.broadcast_arrays(
+            np.asarray(e, float), np.asarray(nu0, float), np.asarray(eps, float)
+        )
+        th = theta0(nu0, e, g)
+        return cls(e, nu0, eps, th, taylor_coefficients(nu0, e, th, g, kappa_form))
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """The common shape of the parameter arrays."""
+        return self.nu0.shape
+
+    @property
+    def J(self) -> np.ndarray:
+        """J = √(2p0²/θ0 + ν0 p'_0), ap:eq:J (sound speed of the O(ε) problem)."""
+        t = self.taylor
+        return np.sqrt(2.0 * t.p0**2 / self.theta0 + self.nu0 * t.dp0)
+
+    @property
+    def c1(self) -> np.ndarray:
+        """c1 = η1 − √(2/π)(g0 + ν0 g1) θ0^{3/2}, below eq:L2."""
+        t = self.taylor
+        return t.eta1 - np.sqrt(2.0 / np.pi) * (t.g0 + self.nu0 * t.g1) * self.theta0**1.5
+
+    @property
+    def c2(self) -> np.ndarray:
+        """c2 = 2p0 − (3/4) ε² ν0 g0 θ0, below eq:L2."""
+        t = self.taylor
+        return 2.0 * t.p0 - 0.75 * self.eps**2 * self.nu0 * t.g0 * self.theta0
+
+    @property
+    def c3(self) -> np.ndarray:
+        """c3 = η0/(2θ0) − 3 ν0 g0 θ0^{1/2}/√(2π), below eq:L2."""
+        t = self.taylor
+        return t.eta0 / (2.0 * self.theta0) - 3.0 / np.sqrt(2.0 * np.pi) * self.nu0 * t.g0 * np.sqrt(
+            self.theta0
+        )
+
+    @property
+    def r_a(self) -> np.ndarray:
+        """r_a = η0/2, ap:eq:rarbrc (shear-wave damping)."""
+        return self.taylor.eta0 / 2.0
+
+    @property
+    def r_b(self) -> np.ndarray:
+        """r_b = 2ν0 p'_0 κ0/J², ap:eq:rarbrc (entropy-mode damping)."""
+        t = self.taylor
+        return 2.0 * self.nu0 * t.dp0 * t.kappa0 / self.J**2
+
+    @property
+    def r_c(self) -> np.ndarray:
+        """r_c = ξ0/2 + η0/4 + 2p0²κ0/(θ0 J²), ap:eq:rarbrc (sound damping)."""
+        t = self.taylor
+        return t.xi0 / 2.0 + t.eta0 / 4.0 + 2.0 * t.p0**2 * t.kappa0 / (self.theta0 * self.J**2)

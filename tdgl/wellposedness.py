@@ -1,0 +1,162 @@
+"""Is the hybrid equation well posed over a run? (d1 ≥ 0, PSD diffusion tensor, no poles).
+
+eq:hybrid_GL5_red is parabolic only while the diffusion tensor D(τ) = [[d1, d2/2], [d2/2, d]]
+is positive semidefinite; d̄1 can turn negative and d̄1, d̄2 can have poles where the
+denominator of eqs. all_d1, all_d2 vanishes (paper-notes, problem 6). For complex
+coefficients the real parts are checked (they govern the growth of short waves).
+
+The rule: d1, d2 are evaluated on a τ grid that is uniform over the span and geometrically
+refined towards its start (where the non-layering mode decays). A grid point is bad where
+Re d1 < −tol, where det Re D < −tol, or where d1 or d2 is non-finite or exceeds
+``pole_bound`` in modulus; contiguous bad points form an interval, reported between its
+neighbouring good points. The solver repeats the check at the quadrature nodes of every step.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .errors import IllPosedError
+
+POLE_BOUND = 1e8
+"""|d1|, |d2| above this (times max(1, |d|)) count as a pole."""
+GRID_POINTS = 2049
+"""Points of each of the uniform and the geometric part of the check grid."""
+
+
+def evaluate(f: Any, tau: np.ndarray) -> np.ndarray:
+    """A coefficient function on an array of times, complex (zero for ``None``).
+
+    Vectorised callables are called once; others are called point by point.
+    """
+    tau = np.asarray(tau, dtype=float)
+    if f is None:
+        return np.zeros(tau.shape, dtype=complex)
+    try:
+        with np.errstate(all="ignore"):
+            values = np.asarray(f(tau), dtype=complex)
+    except (TypeError, ValueError):
+        values = None
+    if values is None or values.shape != tau.shape:
+        with np.errstate(all="ignore"):
+            values = np.array([complex(f(float(s))) for s in tau.ravel()]).reshape(tau.shape)
+    return values
+
+
+def check_grid(t_start: float, t_end: float, points: int = GRID_POINTS) -> np.ndarray:
+    """Sorted τ grid over [t_start, t_end], uniform plus geometrically refined at the start."""
+    span = t_end - t_start
+    uniform = np.linspace(t_start, t_end, points)
+    geometric = t_start + np.geomspace(span * 1e-8, span, points)
+    return np.unique(np.concatenate([uniform, geometric]))
+
+
+def bad_points(d: complex, d1v: np.ndarray, d2v: np.ndarray) -> dict[str, np.ndarray]:
+    """Masks of the points where the equation is ill posed, keyed by the reason."""
+    tol = 1e-12 * max(1.0, abs(d))
+    bound = POLE_BOUND * max(1.0, abs(d))
+    finite = np.isfinite(d1v) & np.isfinite(d2v)
+    with np.errstate(all="ignore"):
+        pole = ~finite | (np.abs(d1v) > bound) | (np.abs(d2v) > bound)
+        a, b = d1v.real, d2v.real
+        negative = finite & ~pole & (a < -tol)
+        det = a * d.real - 0.25 * b * b
+        indefinite = finite & ~pole & ~negative & (det < -tol * max(1.0, abs(d)))
+    masks = {
+        "pole or non-finite value of d1/d2": pole,
+        "d1(τ) < 0 (anti-diffusion along ξ)": negative,
+        "diffusion tensor [[d1, d2/2], [d2/2, d]] not positive semidefinite": indefinite,
+    }
+    if d.real < 0:
+        masks["Re d < 0 (anti-diffusion along ζ)"] = np.ones(d1v.shape, dtype=bool)
+    return masks
+
+
+@dataclass(frozen=True)
+class WellPosedness:
+    """Result of :func:`check_wellposed`.
+
+    Args:
+        intervals: ``(tau_start, tau_end, reason)`` of every ill-posed interval.
+        t_safe: the first checked time after the last interval (``inf`` if it reaches the end).
+        span: the checked time span.
+    """
+
+    intervals: tuple[tuple[float, float, str], ...]
+    t_safe: float
+    span: tuple[float, float]
+
+    @property
+    def ok(self) -> bool:
+        """bool: whether no ill-posed interval was found"""
+        return not self.intervals
+
+    def describe(self) -> str:
+        """The intervals as one readable sentence."""
+        parts = [f"{reason} for τ ∈ [{a:.6g}, {b:.6g}]" for a, b, reason in self.intervals]
+        return "; ".join(parts)
+
+
+def intervals_of(tau: np.ndarray, masks: dict[str, np.ndarray]) -> WellPosedness:
+    """Group bad points of a sorted τ grid into intervals bounded by good neighbours."""
+    bad = np.zeros(tau.shape, dtype=bool)
+    for mask in masks.values():
+        bad |= mask
+    intervals = []
+    t_safe = float(tau[0])
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], bad.astype(int), [0]])))
+    for first, stop in zip(edges[::2], edges[1::2], strict=True):
+        a = tau[max(first - 1, 0)]
+        b = tau[min(stop, len(tau) - 1)]
+        reasons = ", ".join(r for r, m in masks.items() if m[first:stop].any())
+        intervals.append((float(a), float(b), reasons))
+        t_safe = float(b) if stop < len(tau) else np.inf
+    return WellPosedness(tuple(intervals), t_safe, (float(tau[0]), float(tau[-1])))
+
+
+def check_wellposed(eq: Any, t_range: tuple[float, float],
+                    points: int = GRID_POINTS) -> WellPosedness:
+    """Check the diffusion tensor of ``eq`` over ``t_range`` on a fine τ grid.
+
+    Args:
+        eq: a TDGL equation (``d``, ``d1``, ``d2`` attributes; missing d1, d2 mean zero).
+        t_range: the span (t_start, t_end) of the run.
+        points: points of each part of the check grid.
+
+    Returns:
+        The ill-posed intervals found.
+    """
+    tau = check_grid(float(t_range[0]), float(t_range[1]), points)
+    d1v = evaluate(getattr(eq, "d1", None), tau)
+    d2v = evaluate(getattr(eq, "d2", None), tau)
+    return intervals_of(tau, bad_points(complex(eq.d), d1v, d2v))
+
+
+def require_wellposed(eq: Any, t_range: tuple[float, float], *,
+                      allow_illposed: bool = False) -> WellPosedness:
+    """Refuse (:class:`~tdgl.IllPosedError`) or warn if ``eq`` is ill posed over the run.
+
+    Args:
+        eq: the TDGL equation.
+        t_range: the span of the run.
+        allow_illposed: warn instead of raising.
+
+    Returns:
+        The result of :func:`check_wellposed`.
+    """
+    result = check_wellposed(eq, t_range)
+    if result.ok:
+        return result
+    advice = (f"start the run at t ≥ {result.t_safe:.6g} (t_range=({result.t_safe:.6g}, ...)) "
+              if np.isfinite(result.t_safe) else "")
+    msg = (f"{type(eq).__name__} is ill posed: {result.describe()}. To proceed, {advice}"
+           "or pass allow_illposed=True to integrate anyway (short waves then grow without "
+           "bound)")
+    if not allow_illposed:
+        raise IllPosedError(msg, intervals=list(result.intervals), t_safe=result.t_safe)
+    warnings.warn(msg, RuntimeWarning, stacklevel=3)
+    return result
