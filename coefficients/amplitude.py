@@ -66,17 +66,19 @@ def d1_d2_definition(
 def d_bar_closed(s: BaseState, v: Eigenvectors, q: np.ndarray) -> np.ndarray:
     """d̄ of Table tab:TDGL_constants."""
     t, th, nu0, J = s.taylor, s.theta0, s.nu0, s.J
-    return t.eta0 / 2 * v.at1 * v.a1 + 2 * t.dp0 * t.kappa0 / (th * J**3 * q) * (
-        t.p0 * v.at1 + nu0 * th * J * q * v.at2
-    ) * v.a2
+    return (
+        t.eta0 / 2 * v.at1 * v.a1
+        + 2 * t.dp0 * t.kappa0 / (th * J**3 * q) * (t.p0 * v.at1 + nu0 * th * J * q * v.at2) * v.a2
+    )
 
 
 def beta_bar_closed(s: BaseState, v: Eigenvectors, q: np.ndarray) -> np.ndarray:
     """β̄ of Table tab:TDGL_constants."""
     t, th, nu0, J = s.taylor, s.theta0, s.nu0, s.J
-    bracket = 2 * v.C_phi1 * (t.p0 * t.p2 - t.dp0 * t.p1) * (
-        t.p0 * v.at1 + nu0 * th * J * q * v.at2
-    ) + J * q * v.Ct_phi1 * t.p0 * (t.p0 * t.dp2 - (t.dp1 + t.p2) * t.dp0) * v.a2
+    bracket = (
+        2 * v.C_phi1 * (t.p0 * t.p2 - t.dp0 * t.p1) * (t.p0 * v.at1 + nu0 * th * J * q * v.at2)
+        + J * q * v.Ct_phi1 * t.p0 * (t.p0 * t.dp2 - (t.dp1 + t.p2) * t.dp0) * v.a2
+    )
     return t.p0 / (th**3 * J**4 * q) * bracket * v.a2**2
 
 

@@ -71,9 +71,9 @@ class BaseState:
     def c3(self) -> np.ndarray:
         """c3 = η0/(2θ0) − 3 ν0 g0 θ0^{1/2}/√(2π), below eq:L2."""
         t = self.taylor
-        return t.eta0 / (2.0 * self.theta0) - 3.0 / np.sqrt(2.0 * np.pi) * self.nu0 * t.g0 * np.sqrt(
-            self.theta0
-        )
+        return t.eta0 / (2.0 * self.theta0) - 3.0 / np.sqrt(
+            2.0 * np.pi
+        ) * self.nu0 * t.g0 * np.sqrt(self.theta0)
 
     @property
     def r_a(self) -> np.ndarray:

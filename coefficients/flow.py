@@ -195,8 +195,10 @@ class GranularShear:
         stable = ~self.layering_unstable
         if np.any(stable):
             i = np.flatnonzero(stable.ravel())[0]
-            pick = {n: np.broadcast_to(getattr(self, n), self.shape).ravel()[i]
-                    for n in ("e", "nu0", "eps", "r2", "r4")}
+            pick = {
+                n: np.broadcast_to(getattr(self, n), self.shape).ravel()[i]
+                for n in ("e", "nu0", "eps", "r2", "r4")
+            }
             if pick["r2"] <= 0 and pick["r4"] < 0:
                 why = "σ(q) < 0 for every q: the layering mode is linearly stable (σ_c < 0)"
             elif pick["r2"] > 0:
@@ -244,8 +246,9 @@ class GranularShear:
         return tuple(np.moveaxis(phi, -1, 0))
 
     # --- Section 4: amplitude equations ----------------------------------------------------
-    def amplitude(self, method: Method = "analytic", q: float | np.ndarray | None = None
-                  ) -> AmplitudeCoefficients:
+    def amplitude(
+        self, method: Method = "analytic", q: float | np.ndarray | None = None
+    ) -> AmplitudeCoefficients:
         """σ_c, d̄, β̄, γ̄ at q (default :attr:`q_c`), vectorised over the parameters.
 
         "analytic": r2q² + r4q⁴ and Table tab:TDGL_constants; "numeric": the LAPACK growth
@@ -256,15 +259,22 @@ class GranularShear:
         if method == "analytic":
             v = layering.eigenvectors_analytic(s, q)
             return AmplitudeCoefficients(
-                q, self.growth_rate(q, "analytic"), amplitude.d_bar_closed(s, v, q),
-                amplitude.beta_bar_closed(s, v, q), amplitude.gamma_bar_closed(s, v, q), method,
+                q,
+                self.growth_rate(q, "analytic"),
+                amplitude.d_bar_closed(s, v, q),
+                amplitude.beta_bar_closed(s, v, q),
+                amplitude.gamma_bar_closed(s, v, q),
+                method,
             )
         if method == "numeric":
             v = layering.eigenvectors_numeric(s, q)
             return AmplitudeCoefficients(
-                q, self.growth_rate(q, "numeric"), amplitude.d_definition(s, v.right, v.left),
+                q,
+                self.growth_rate(q, "numeric"),
+                amplitude.d_definition(s, v.right, v.left),
                 amplitude.beta_definition(s, v.right, v.left) / s.eps,
-                amplitude.gamma_definition(s, v.right, v.left) / s.eps, method,
+                amplitude.gamma_definition(s, v.right, v.left) / s.eps,
+                method,
             )
         msg = f"method = {method!r} is not one of 'analytic', 'numeric'"
         raise ValueError(msg)
@@ -309,6 +319,7 @@ class GranularShear:
         else:
             left = layering.eigenvectors_numeric(s, np.asarray(q)).left
             if method == "numeric":
+
                 def phi_nl(t: np.ndarray) -> np.ndarray:
                     return kelvin_mode_analytic(s, t, qx)
             else:
@@ -318,9 +329,15 @@ class GranularShear:
                 return amplitude.d1_d2_definition(s, left, phi_nl(tau / eps**2))
 
         return TDGLCoefficients(
-            sigma_c=float(coeffs.sigma_c), d=float(coeffs.d), beta=float(coeffs.beta),
-            gamma=float(coeffs.gamma), eps=eps, q_c=q,
-            d1=_component(mode, 0), d2=_component(mode, 1), method=method,
+            sigma_c=float(coeffs.sigma_c),
+            d=float(coeffs.d),
+            beta=float(coeffs.beta),
+            gamma=float(coeffs.gamma),
+            eps=eps,
+            q_c=q,
+            d1=_component(mode, 0),
+            d2=_component(mode, 1),
+            method=method,
         )
 
 

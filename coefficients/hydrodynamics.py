@@ -73,12 +73,12 @@ from .transport import (
     kappa_star,
     lambda_star,
     p_star,
-    theta0,
     xi_star,
 )
 
 __all__ = [
     "Dual",
+    "base_temperature",
     "constitutive",
     "jacobian_blocks",
     "linearized_operator",
@@ -340,8 +340,8 @@ def rhs(
     )
     div_p = [pressure[0][i].dx + pressure[1][i].dy for i in range(2)]  # ∂_j P_ji
     div_q = heat_flux[0].dx + heat_flux[1].dy
-    nu, u, w, theta = phi
-    grad_v = grad[:, U:W + 1]  # grad_v[j, i] = ∂_j v_i
+    nu, u, w = phi[NU], phi[U], phi[W]
+    grad_v = grad[:, U : W + 1]  # grad_v[j, i] = ∂_j v_i
     p_grad_v = sum(pressure[i][j].v * grad_v[j, i] for i in range(2) for j in range(2))
     advect = u * grad[0] + w * grad[1]  # v·∇φ_a
     div_v = grad[0, U] + grad[1, W]
@@ -389,6 +389,28 @@ def rhs_packed(
     )
 
 
+def base_temperature(
+    nu0: np.ndarray | float, e: float, eps: float, g: RadialDistribution = g_henderson
+) -> np.ndarray | float:
+    """Mean granular temperature θ0 of eq:theta0, read literally (e and ε independent).
+
+    θ0 = √(π/2) ε² η*(ν0)/((1 − e²) ν0² g(ν0)): the viscous heating −P:∇v = η*θ0^{1/2}ε²/2
+    balances the dissipation χ = (1 − e²) ν0² g θ0^{3/2}/√(2π) of eq:chi. Computed here
+    (rather than imported) so that this module depends only on Table tab:subfunctions; it
+    equals the hydrodynamic-limit value √(π/2) η*/(ν0² g) when 1 − e² = ε².
+
+    Args:
+        nu0: mean area fraction ν0.
+        e: restitution coefficient (e < 1).
+        eps: shear rate ε.
+        g: radial distribution function.
+
+    Returns:
+        θ0.
+    """
+    return np.sqrt(np.pi / 2.0) * eps**2 * eta_star(nu0, e, g) / ((1.0 - e**2) * nu0**2 * g(nu0))
+
+
 def uniform_shear_state(
     *, e: float, nu0: float, eps: float, g: RadialDistribution = g_henderson, y: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -404,7 +426,7 @@ def uniform_shear_state(
     Returns:
         (φ0, ∇φ0, ∇∇φ0) with shapes (4,), (2, 4), (3, 4); only ∂_y u0 = ε is non-zero.
     """
-    phi = np.array([nu0, eps * y, 0.0, float(theta0(nu0, e, eps, g))])
+    phi = np.array([nu0, eps * y, 0.0, float(base_temperature(nu0, e, eps, g))])
     grad = np.zeros((2, 4))
     grad[1, U] = eps
     return phi, grad, np.zeros((3, 4))
@@ -539,6 +561,6 @@ def sound_speed_squared(
     Returns:
         c².
     """
-    th0 = float(theta0(nu0, e, eps, g))
+    th0 = float(base_temperature(nu0, e, eps, g))
     p, dp = (float(c) for c in transport_with_derivatives(nu0, e, g)["p"])
     return th0 * (dp + 2.0 * p * p / nu0**2)

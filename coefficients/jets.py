@@ -14,6 +14,14 @@ import operator
 
 import numpy as np
 
+_BINARY = {
+    "add": operator.add,
+    "subtract": operator.sub,
+    "multiply": operator.mul,
+    "divide": operator.truediv,
+    "power": operator.pow,
+}
+
 
 class Jet:
     """Truncated Taylor series Σ_{n≤N} c_n δⁿ with array-valued coefficients.
@@ -23,13 +31,6 @@ class Jet:
     """
 
     _UNARY = ("sqrt", "exp", "log", "negative")
-    _BINARY = {
-        "add": operator.add,
-        "subtract": operator.sub,
-        "multiply": operator.mul,
-        "divide": operator.truediv,
-        "power": operator.pow,
-    }
 
     def __init__(self, coefficients: np.ndarray) -> None:
         self.c = np.asarray(coefficients, dtype=float)
@@ -51,11 +52,11 @@ class Jet:
             return NotImplemented
         if name in self._UNARY and len(inputs) == 1:
             return -self if name == "negative" else getattr(self, name)()
-        if name in self._BINARY and len(inputs) == 2:
+        if name in _BINARY and len(inputs) == 2:
             left, right = inputs
             if not isinstance(left, Jet):
                 left = self._coerce(left)
-            return self._BINARY[name](left, right)
+            return _BINARY[name](left, right)
         return NotImplemented
 
     @property
@@ -116,7 +117,7 @@ class Jet:
         return self.reciprocal() * other
 
     def __pow__(self, exponent: float) -> Jet:
-        """f^a for a real exponent, by the recursion f·h' = a·f'·h (needs f(ν0) > 0 unless a ∈ ℕ)."""
+        """f^a for real a, by the recursion f·h' = a·f'·h (f(ν0) > 0 unless a ∈ ℕ)."""
         if isinstance(exponent, int | np.integer) and exponent >= 0:
             out = self._coerce(1.0)
             for _ in range(int(exponent)):

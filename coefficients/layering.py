@@ -44,9 +44,16 @@ def layering_functions(s: BaseState, q: np.ndarray) -> LayeringFunctions:
         + 2 * nu0 * t.p0 * c1
         - 2 * nu0 * th * t.dp0 * c3
     )
-    f2 = 16 * nu0 * th**2 * t.eta0 * t.dp0 * t.kappa0 * J**2 * q2**2 + 8 * nu0 * th * t.eta0 * J**2 * (
-        t.p0 * (c1 - 2 * t.deta0) + t.dp0 * (t.eta0 - th * c3)
-    ) * q2
+    f2 = (
+        16 * nu0 * th**2 * t.eta0 * t.dp0 * t.kappa0 * J**2 * q2**2
+        + 8
+        * nu0
+        * th
+        * t.eta0
+        * J**2
+        * (t.p0 * (c1 - 2 * t.deta0) + t.dp0 * (t.eta0 - th * c3))
+        * q2
+    )
     f3 = (
         th * (t.eta0 * J**2 - 4 * nu0 * t.dp0 * t.kappa0) * q2
         + 4 * t.eta0 * t.p0
@@ -56,9 +63,9 @@ def layering_functions(s: BaseState, q: np.ndarray) -> LayeringFunctions:
     f4 = th * (8 * t.p0 * t.dp0 * t.kappa0 + (2 * t.p0 * t.deta0 - t.dp0 * t.eta0) * J**2) * q2 + (
         4 * t.p0 * (t.p0 * c1 - th * t.dp0 * c3)
     )
-    f5 = (nu0 * th * t.deta0 * J**2 - 8 * t.p0**2 * t.kappa0 + t.eta0 * J**2 * (t.p0 + th)) * q2 + (
-        2 * t.p0 * (2 * t.eta0 + nu0 * c1 + 2 * t.p0 * c3)
-    )
+    f5 = (
+        nu0 * th * t.deta0 * J**2 - 8 * t.p0**2 * t.kappa0 + t.eta0 * J**2 * (t.p0 + th)
+    ) * q2 + (2 * t.p0 * (2 * t.eta0 + nu0 * c1 + 2 * t.p0 * c3))
     root = np.sqrt(f1**2 - f2)
     f6 = f3 - root
     c_a = -1.0 / np.sqrt(64 * nu0**2 * t.eta0**2 * q2 * (t.p0**2 + th**2 * t.dp0**2) + f6**2)
@@ -82,7 +89,11 @@ def r4(s: BaseState) -> np.ndarray:
         (c1 - 2 * t.deta0) * t.p0 * t.eta0 * J**2
         + 4 * c3 * nu0 * th * t.dp0**2 * t.kappa0
         + t.dp0
-        * (t.eta0**2 * J**2 - 4 * c1 * nu0 * t.p0 * t.kappa0 - t.eta0 * (th * c3 * J**2 + 8 * t.p0 * t.kappa0))
+        * (
+            t.eta0**2 * J**2
+            - 4 * c1 * nu0 * t.p0 * t.kappa0
+            - t.eta0 * (th * c3 * J**2 + 8 * t.p0 * t.kappa0)
+        )
     )
     return lead / den * bracket
 
@@ -117,15 +128,23 @@ def eigenvectors_analytic(s: BaseState, q: np.ndarray) -> Eigenvectors:
     f = layering_functions(s, q)
     a1 = f.c_a * f.f6
     a2 = f.c_a * 8 * nu0 * th * t.eta0 * J * q
-    C = 2 * t.p0 * t.eta0 / (th * J**2) * a1 + (
-        2 * th * t.dp0 * t.kappa0 * q**2 + t.p0 * s.c1 - th * t.dp0 * s.c3
-    ) * t.p0 / (th**2 * J**3 * q) * a2
+    C = (
+        2 * t.p0 * t.eta0 / (th * J**2) * a1
+        + (2 * th * t.dp0 * t.kappa0 * q**2 + t.p0 * s.c1 - th * t.dp0 * s.c3)
+        * t.p0
+        / (th**2 * J**3 * q)
+        * a2
+    )
     right = np.stack([-t.p0 * a2 / (th * J), a1, eps * C, t.dp0 * a2 / J], axis=-1)
     # unnormalised left vector: ã ∝ (f6, f4/(θ0 J q)); C̃ is linear in ã
     b1, b2 = f.f6, f.f4 / (th * J * q)
-    Ct = f.f5 / (2 * th * J**4 * q**2) * b1 - nu0 * (
-        4 * t.p0 * t.kappa0 * q**2 - 2 * t.eta0 - nu0 * s.c1 - 2 * t.p0 * s.c3
-    ) / (J**3 * q) * b2
+    Ct = (
+        f.f5 / (2 * th * J**4 * q**2) * b1
+        - nu0
+        * (4 * t.p0 * t.kappa0 * q**2 - 2 * t.eta0 - nu0 * s.c1 - 2 * t.p0 * s.c3)
+        / (J**3 * q)
+        * b2
+    )
     left = np.stack(
         [
             t.dp0 * b1 / (J**2 * q) - 2 * t.p0 * b2 / J,
@@ -136,9 +155,7 @@ def eigenvectors_analytic(s: BaseState, q: np.ndarray) -> Eigenvectors:
         axis=-1,
     )
     c_t = 1.0 / np.sum(left * right, axis=-1)
-    return Eigenvectors(
-        right, c_t[..., None] * left, a1, a2, c_t * b1, c_t * b2, C, c_t * Ct
-    )
+    return Eigenvectors(right, c_t[..., None] * left, a1, a2, c_t * b1, c_t * b2, C, c_t * Ct)
 
 
 def _layering_matrix(s: BaseState, q: np.ndarray) -> np.ndarray:

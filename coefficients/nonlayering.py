@@ -105,8 +105,13 @@ def kelvin_mode_integrated(
     t_end = float(max(r.real for r in roots if abs(r.imag) < 1e-9 * abs(r)))
     for _ in range(8):
         sol = solve_ivp(
-            rhs, (0.0, t_end), phi0, method="DOP853", rtol=rtol,
-            atol=rtol * decay * size0, dense_output=True,
+            rhs,
+            (0.0, t_end),
+            phi0,
+            method="DOP853",
+            rtol=rtol,
+            atol=rtol * decay * size0,
+            dense_output=True,
         )
         if not sol.success:
             msg = f"integration of the Kelvin mode failed: {sol.message}"

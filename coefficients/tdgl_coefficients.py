@@ -58,7 +58,9 @@ class TDGLCoefficients:
                 raise ValueError(msg)
         for name in ("d1", "d2"):
             if not callable(getattr(self, name)):
-                msg = f"TDGLCoefficients.{name} must be a callable of τ, got {getattr(self, name)!r}"
+                msg = (
+                    f"TDGLCoefficients.{name} must be a callable of τ, got {getattr(self, name)!r}"
+                )
                 raise TypeError(msg)
 
     @property

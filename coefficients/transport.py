@@ -9,13 +9,12 @@ array broadcasting against ν.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TypeVar
 
 import numpy as np
 
 from .jets import Jet
 
-Value = TypeVar("Value", np.ndarray, float, Jet)
+Value = np.ndarray | float | Jet
 RadialDistribution = Callable[[Value], Value]
 
 SQRT_2PI = np.sqrt(2.0 * np.pi)

@@ -42,7 +42,7 @@ def check_range(
     below = array <= high if closed_high else array < high
     bad = ~(finite & above & below)
     if np.any(bad):
-        offending = array[bad].flat[0] if array.ndim else float(array)
+        offending = float(array[bad].flat[0]) if array.ndim else float(array)
         where = "" if array.ndim == 0 else f" (first bad element of {array.size})"
         msg = f"{name} = {offending!r}{where} is outside the valid range {interval}"
         raise ValueError(msg)

@@ -31,18 +31,26 @@ def _coefficients(args: argparse.Namespace) -> int:
         print("\n".join(f"{k:<36} {v}" for k, v in rows))
         print(f"\n{err}")
         return 0
-    rows.append(("q_c closed form / LAPACK", f"{float(flow.q_c):.6g} / {float(flow.q_c_numeric):.6g}"))
+    rows.append(
+        ("q_c closed form / LAPACK", f"{float(flow.q_c):.6g} / {float(flow.q_c_numeric):.6g}")
+    )
     rows.append(("coefficients evaluated at q", f"{q:.6g}"))
     analytic, numeric = flow.tdgl("analytic", q=q), flow.tdgl("numeric", q=q)
     header = f"{'TDGL coefficient':<36} {'closed form':>14} {'LAPACK route':>14} {'rel. diff':>10}"
     table = []
-    for label, name in (("sigma_c", "sigma_c"), ("d_bar", "d"), ("beta_bar", "beta"),
-                        ("gamma_bar", "gamma")):
+    for label, name in (
+        ("sigma_c", "sigma_c"),
+        ("d_bar", "d"),
+        ("beta_bar", "beta"),
+        ("gamma_bar", "gamma"),
+    ):
         a, n = getattr(analytic, name), getattr(numeric, name)
         table.append(f"{label:<36} {a:>14.6e} {n:>14.6e} {abs(a - n) / abs(n):>10.2e}")
     tau = np.array([0.0, 0.01, 0.1, 1.0])
     for label, fn in (("d1_bar", "d1"), ("d2_bar", "d2")):
-        for ti, a, n in zip(tau, getattr(analytic, fn)(tau), getattr(numeric, fn)(tau), strict=True):
+        for ti, a, n in zip(
+            tau, getattr(analytic, fn)(tau), getattr(numeric, fn)(tau), strict=True
+        ):
             table.append(f"{label + f'(tau={ti:g})':<36} {a:>14.6e} {n:>14.6e}")
     print("\n".join(f"{k:<36} {v}" for k, v in rows))
     print()

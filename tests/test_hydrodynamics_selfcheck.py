@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from coefficients.hydrodynamics import (
+    base_temperature,
     constitutive,
     jacobian_blocks,
     linearized_operator,
@@ -20,7 +21,7 @@ from coefficients.hydrodynamics import (
     transport_with_derivatives,
     uniform_shear_state,
 )
-from coefficients.transport import g_henderson, g_scaled_particle, theta0
+from coefficients.transport import g_henderson, g_scaled_particle
 
 PAPER = {"e": 0.99, "nu0": 0.4, "eps": 0.01}
 # nearly elastic, weakly sheared: 1 − e² = ε² keeps θ0 = O(1) (eq:theta0)
@@ -30,7 +31,7 @@ ELASTIC = {"e": float(np.sqrt(1.0 - EPS_SMALL**2)), "nu0": 0.3, "eps": EPS_SMALL
 
 def _heating_scale(e: float, nu0: float, eps: float) -> float:
     """Size of the viscous-heating term (2/ν0) η* θ0^{1/2} ε²/2 of the θ-equation."""
-    th0 = float(theta0(nu0, e, eps, g_henderson))
+    th0 = float(base_temperature(nu0, e, eps, g_henderson))
     eta = float(transport_with_derivatives(nu0, e)["eta"][0])
     return eta * np.sqrt(th0) * eps**2 / nu0
 
@@ -38,7 +39,9 @@ def _heating_scale(e: float, nu0: float, eps: float) -> float:
 # (a) ----------------------------------------------------------------------------------------
 @pytest.mark.parametrize("g", [g_henderson, g_scaled_particle])
 @pytest.mark.parametrize("kappa_form", ["table", "appendix"])
-@pytest.mark.parametrize(("e", "nu0", "eps"), [(0.99, 0.4, 0.01), (0.9, 0.2, 0.05), (0.7, 0.6, 0.3)])
+@pytest.mark.parametrize(
+    ("e", "nu0", "eps"), [(0.99, 0.4, 0.01), (0.9, 0.2, 0.05), (0.7, 0.6, 0.3)]
+)
 def test_base_state_is_stationary(e, nu0, eps, g, kappa_form):
     scale = _heating_scale(e, nu0, eps)
     for y in (0.0, 3.7):
@@ -83,7 +86,7 @@ def test_complex_jacobian_has_expected_phase_pattern():
 def test_k_zero_structure():
     e, nu0, eps = PAPER["e"], PAPER["nu0"], PAPER["eps"]
     op = linearized_operator(0.0, 0.0, **PAPER)
-    th0 = float(theta0(nu0, e, eps, g_henderson))
+    th0 = float(base_temperature(nu0, e, eps, g_henderson))
     tr = transport_with_derivatives(nu0, e)
     eta, deta = tr["eta"]
     nu2g, dnu2g = tr["nu2g"]
@@ -182,9 +185,7 @@ def test_divergences_against_finite_differences():
 
     def fluxes(x: float, y: float) -> tuple[np.ndarray, np.ndarray]:
         phi, grad = fields(x, y)
-        p, q, _ = constitutive(
-            phi[0], phi[3], grad[:, 0], grad[:, 1], grad[:, 2], grad[:, 3], e=e
-        )
+        p, q, _ = constitutive(phi[0], phi[3], grad[:, 0], grad[:, 1], grad[:, 2], grad[:, 3], e=e)
         return np.array([[float(p[i][j]) for j in range(2)] for i in range(2)]), np.array(
             [float(q[0]), float(q[1])]
         )
@@ -222,7 +223,11 @@ def test_divergences_against_finite_differences():
 def _modes(k: float) -> tuple[np.ndarray, float, float]:
     op = linearized_operator(k, 0.0, **ELASTIC)
     lam = np.linalg.eigvals(op)
-    return lam, float(theta0(ELASTIC["nu0"], ELASTIC["e"], ELASTIC["eps"], g_henderson)), op
+    return (
+        lam,
+        float(base_temperature(ELASTIC["nu0"], ELASTIC["e"], ELASTIC["eps"], g_henderson)),
+        op,
+    )
 
 
 @pytest.mark.parametrize("k", [1e-2, 3e-3])
@@ -230,7 +235,7 @@ def test_long_wave_sound_speed(k):
     lam, _, _ = _modes(k)
     c = np.sqrt(sound_speed_squared(**ELASTIC))
     sound = lam[np.argsort(-np.abs(lam.imag))[:2]]
-    np.testing.assert_allclose(np.sort(sound.imag), [-c * k, c * k], rtol=1e-3)
+    np.testing.assert_allclose(np.sort(sound.imag), [-c * k, c * k], rtol=1e-4)
     assert np.all(sound.real < 0.0)  # damped
     assert np.all(np.abs(sound.real) < 10 * k * np.abs(sound.imag))  # weakly: Γk² ≪ ck
 
@@ -245,11 +250,13 @@ def test_shear_and_heat_modes():
     # transverse momentum ∂_t w = (η* θ0^{1/2}/(2ν0)) ∂_x² w
     shear_rate = -eta * np.sqrt(th0) * k**2 / (2.0 * nu0)
     # isobaric entropy mode: (ν0/2 + p²/(ν0 p')) ∂_t θ = (κ θ0^{1/2} − λ θ0^{1/2} p/p') ∇²θ
-    heat_rate = -(kappa * np.sqrt(th0) - lam_star * np.sqrt(th0) * p / dp) * k**2 / (
-        0.5 * nu0 + p * p / (nu0 * dp)
+    heat_rate = (
+        -(kappa * np.sqrt(th0) - lam_star * np.sqrt(th0) * p / dp)
+        * k**2
+        / (0.5 * nu0 + p * p / (nu0 * dp))
     )
     slow = np.sort(lam[np.argsort(np.abs(lam.imag))[:2]].real)
-    np.testing.assert_allclose(slow, np.sort([shear_rate, heat_rate]), rtol=1e-3)
+    np.testing.assert_allclose(slow, np.sort([shear_rate, heat_rate]), rtol=1e-4)
 
 
 def test_sound_speed_check_can_fail():
@@ -269,3 +276,118 @@ def test_isotropy_without_shear():
         op = linearized_operator(kmag * np.cos(angle), kmag * np.sin(angle), **ELASTIC)
         lam = np.sort_complex(np.linalg.eigvals(op))
         np.testing.assert_allclose(lam, ref, atol=1e-5 * scale)
+
+
+# transcription of eq:stress, eq:heat, eq:chi on simple flows ---------------------------------
+def test_constitutive_on_elementary_flows():
+    e, nu, theta, a = 0.85, 0.45, 0.7, 0.3
+    tr = {name: f for name, (f, _) in transport_with_derivatives(nu, e).items()}
+    st = np.sqrt(theta)
+    zero = (0.0, 0.0)
+
+    def run(grad_u, grad_w, grad_nu=zero, grad_theta=zero):
+        p, q, chi = constitutive(
+            np.float64(nu), np.float64(theta), grad_nu, grad_u, grad_w, grad_theta, e=e
+        )
+        return np.array([[p[0][0], p[0][1]], [p[1][0], p[1][1]]], dtype=float), q, chi
+
+    static = tr["p"] * theta
+    chi_rest = (1 - e * e) / np.sqrt(2 * np.pi) * tr["nu2g"] * theta**1.5
+    # simple shear u = a y: D'_xy = a/2, no dilation
+    p, q, chi = run((0.0, a), zero)
+    shear = -tr["eta"] * st * a / 2
+    np.testing.assert_allclose(p, [[static, shear], [shear, static]])
+    np.testing.assert_allclose(chi, chi_rest)
+    # isotropic dilation u = a x, w = a y: D' = 0, ∇·v = 2a
+    p, q, chi = run((a, 0.0), (0.0, a))
+    np.testing.assert_allclose(
+        p, np.diag([1.0, 1.0]) * (static - 2 * a * tr["xi"] * st), atol=1e-15
+    )
+    np.testing.assert_allclose(
+        chi,
+        chi_rest
+        - (1 - e * e)
+        / (4 * np.sqrt(2 * np.pi))
+        * tr["nu2g"]
+        * theta
+        * 3
+        * np.sqrt(np.pi / 2)
+        * 2
+        * a,
+    )
+    # uniaxial compression u = a x: D'_xx = a/2 = −D'_yy
+    p, q, chi = run((a, 0.0), zero)
+    iso = static - a * tr["xi"] * st
+    np.testing.assert_allclose(
+        p, np.diag([iso - tr["eta"] * st * a / 2, iso + tr["eta"] * st * a / 2])
+    )
+    # heat flux: q = −κ θ^{1/2} ∇θ − λ θ^{3/2} ∇ν
+    _, q, _ = run(zero, zero, grad_nu=(0.2, -0.1), grad_theta=(0.05, 0.3))
+    expected = -tr["kappa"] * st * np.array([0.05, 0.3]) - tr["lambda"] * theta**1.5 * np.array(
+        [0.2, -0.1]
+    )
+    np.testing.assert_allclose(np.array(q, dtype=float), expected)
+    assert tr["lambda"] != 0.0
+
+
+# an analytic linearisation, derived by hand from the same equations ---------------------------
+def _hand_operator(kx, ky, e, nu0, eps, kappa_form="table"):
+    """𝓛 derived by hand (see the docstring of test_hand_linearisation)."""
+    th = float(base_temperature(nu0, e, eps))
+    s = np.sqrt(th)
+    tr = transport_with_derivatives(nu0, e, kappa_form=kappa_form)
+    p, dp = tr["p"]
+    eta, deta = tr["eta"]
+    xi = tr["xi"][0]
+    kappa = tr["kappa"][0]
+    lam = tr["lambda"][0]
+    nu2g, dnu2g = tr["nu2g"]
+    k2 = kx * kx + ky * ky
+    rest = 1.0 - e * e
+    # homogeneous energy balance, see test_k_zero_structure
+    h_nu = (2 / nu0) * (0.5 * deta * eps**2 * s - rest * dnu2g * th**1.5 / np.sqrt(2 * np.pi))
+    h_th = -eta * eps**2 / (nu0 * s)
+    compress = p * th - 3.0 / 8.0 * rest * nu2g * th  # P0:∇δv and δχ ∝ ∇·δv
+    return np.array(
+        [
+            [0.0, nu0 * kx, nu0 * ky, 0.0],
+            [
+                -(kx * dp * th - ky * deta * s * eps / 2) / nu0,
+                -(xi * s * kx * kx + eta * s * k2 / 2) / nu0,
+                -eps - xi * s * kx * ky / nu0,
+                -(kx * p - ky * eta * eps / (4 * s)) / nu0,
+            ],
+            [
+                -(ky * dp * th - kx * deta * s * eps / 2) / nu0,
+                -xi * s * kx * ky / nu0,
+                -(xi * s * ky * ky + eta * s * k2 / 2) / nu0,
+                -(ky * p - kx * eta * eps / (4 * s)) / nu0,
+            ],
+            [
+                h_nu - (2 / nu0) * lam * th**1.5 * k2,
+                (2 / nu0) * (compress * kx - eta * s * eps * ky),
+                (2 / nu0) * (compress * ky - eta * s * eps * kx),
+                h_th - (2 / nu0) * kappa * s * k2,
+            ],
+        ]
+    )
+
+
+@pytest.mark.parametrize("kappa_form", ["table", "appendix"])
+@pytest.mark.parametrize(
+    ("e", "nu0", "eps"),
+    [(0.99, 0.4, 0.01), (float(np.sqrt(1 - 1e-4)), 0.4, 0.01), (0.8, 0.55, 0.2)],
+)
+def test_hand_linearisation(e, nu0, eps, kappa_form):
+    """Numerical 𝓛 equals a hand linearisation of eq:hy1–eq:hy4.
+
+    By hand, with δv = i(u_k, w_k)e^{ik·x}: δP_xx = p*'θ0δν + p*δθ − ξ*θ0^{1/2}∇·δv
+    − η*θ0^{1/2}δD'_xx, δP_xy = −(η*'θ0^{1/2}δν + η*δθ/(2θ0^{1/2}))ε/2 − η*θ0^{1/2}δD'_xy,
+    ∂_jδD'_ij = ∇²δv_i/2; δ(P:∇v) = p*θ0∇·δv − η*θ0^{1/2}ε(∂_yδu + ∂_xδw) + (k = 0 part);
+    δχ ⊃ −(3/8)(1 − e²)ν0²gθ0∇·δv; ∇·δq = −κ*θ0^{1/2}∇²δθ − λ*θ0^{3/2}∇²δν; plus −εδw in
+    the u-equation.
+    """
+    for kx, ky in [(0.3, 0.7), (-1.1, 0.4), (0.0, 2.0), (0.5, -3.0)]:
+        num = linearized_operator(kx, ky, e=e, nu0=nu0, eps=eps, kappa_form=kappa_form)
+        hand = _hand_operator(kx, ky, e, nu0, eps, kappa_form)
+        np.testing.assert_allclose(num, hand, rtol=1e-9, atol=1e-12 * np.max(np.abs(hand)))
