@@ -214,15 +214,17 @@ class TDGLBase(PDEBase):
               tracker: Any = "auto", *, solver: Any = "euler", **kwargs: Any) -> Any:
         """py-pde's :meth:`~pde.pdes.base.PDEBase.solve`, telling the "etdrk4" solver the span.
 
-        The ETDRK4 solver checks well-posedness and decides when the ξ-terms may be
-        dropped over the whole run, so it receives ``t_range``; other solvers are unaffected.
+        The state is validated first (py-pde would silently convert a real state). The
+        ETDRK4 solver checks well-posedness and decides when the ξ-terms may be dropped over
+        the whole run, so it receives ``t_range`` as ``t_span``; other solvers are unaffected.
         """
         from .solver import ETDRK4Solver
 
+        self.check_state(state)
         is_etdrk4 = solver == ETDRK4Solver.name or (
             isinstance(solver, type) and issubclass(solver, ETDRK4Solver))
         if is_etdrk4:
-            kwargs.setdefault("t_range", t_range)
+            kwargs.setdefault("t_span", t_range)
         return super().solve(state, t_range, dt, tracker, solver=solver, **kwargs)
 
 

@@ -101,20 +101,39 @@ class WellPosedness:
         return "; ".join(parts)
 
 
-def intervals_of(tau: np.ndarray, masks: dict[str, np.ndarray]) -> WellPosedness:
-    """Group bad points of a sorted τ grid into intervals bounded by good neighbours."""
+def _runs(bad: np.ndarray) -> list[tuple[int, int]]:
+    """(first, stop) index pairs of the runs of True in ``bad``."""
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], bad.astype(int), [0]])))
+    return list(zip(edges[::2].tolist(), edges[1::2].tolist(), strict=True))
+
+
+def intervals_of(tau: np.ndarray, masks: dict[str, np.ndarray],
+                 refine: Any = None) -> WellPosedness:
+    """Group bad points of a sorted τ grid into intervals bounded by good neighbours.
+
+    Args:
+        tau: the sorted times.
+        masks: bad-point masks keyed by reason (see :func:`bad_points`).
+        refine: optional ``refine(good, bad) -> float`` moving an edge towards the boundary.
+
+    Returns:
+        The intervals and the first safe time.
+    """
     bad = np.zeros(tau.shape, dtype=bool)
     for mask in masks.values():
         bad |= mask
     intervals = []
     t_safe = float(tau[0])
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], bad.astype(int), [0]])))
-    for first, stop in zip(edges[::2], edges[1::2], strict=True):
-        a = tau[max(first - 1, 0)]
-        b = tau[min(stop, len(tau) - 1)]
+    for first, stop in _runs(bad):
+        a = float(tau[first]) if first == 0 else float(tau[first - 1])
+        b = float(tau[-1]) if stop == len(tau) else float(tau[stop])
+        if refine is not None and first > 0:
+            a = refine(a, float(tau[first]))
+        if refine is not None and stop < len(tau):
+            b = refine(b, float(tau[stop - 1]))
         reasons = ", ".join(r for r, m in masks.items() if m[first:stop].any())
-        intervals.append((float(a), float(b), reasons))
-        t_safe = float(b) if stop < len(tau) else np.inf
+        intervals.append((a, b, reasons))
+        t_safe = b if stop < len(tau) else np.inf
     return WellPosedness(tuple(intervals), t_safe, (float(tau[0]), float(tau[-1])))
 
 
@@ -131,9 +150,28 @@ def check_wellposed(eq: Any, t_range: tuple[float, float],
         The ill-posed intervals found.
     """
     tau = check_grid(float(t_range[0]), float(t_range[1]), points)
+    def refine(good: float, bad: float) -> float:
+        return _refine_edge(eq, good, bad)
+
+    return intervals_of(tau, _masks(eq, tau), refine=refine)
+
+
+def _masks(eq: Any, tau: np.ndarray) -> dict[str, np.ndarray]:
+    """The bad-point masks of ``eq`` on the times ``tau``."""
     d1v = evaluate(getattr(eq, "d1", None), tau)
     d2v = evaluate(getattr(eq, "d2", None), tau)
-    return intervals_of(tau, bad_points(complex(eq.d), d1v, d2v))
+    return bad_points(complex(eq.d), d1v, d2v)
+
+
+def _refine_edge(eq: Any, good: float, bad: float, iterations: int = 40) -> float:
+    """Bisect between a good and a bad time; return the good end of the final bracket."""
+    for _ in range(iterations):
+        middle = 0.5 * (good + bad)
+        if any(mask[0] for mask in _masks(eq, np.array([middle])).values()):
+            bad = middle
+        else:
+            good = middle
+    return float(good)
 
 
 def require_wellposed(eq: Any, t_range: tuple[float, float], *,
