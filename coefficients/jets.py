@@ -10,6 +10,7 @@ of Appendix ap:Taylor (eq:Tg–eq:Tdkappa) are computed for any radial distribut
 
 from __future__ import annotations
 
+import functools
 import operator
 
 import numpy as np
@@ -21,6 +22,13 @@ _BINARY = {
     "divide": operator.truediv,
     "power": operator.pow,
 }
+
+
+@functools.cache
+def _cauchy_product_matrix(n: int) -> np.ndarray:
+    """M with (M @ vec(a ⊗ b))_k = Σ_{i+j=k} a_i b_j, for series of n coefficients."""
+    i, j = np.divmod(np.arange(n * n), n)
+    return (i + j == np.arange(n)[:, None]).astype(float)
 
 
 class Jet:
@@ -92,10 +100,9 @@ class Jet:
         if not isinstance(other, Jet):
             return Jet(self.c * np.asarray(other, dtype=float))
         a, b = np.broadcast_arrays(self.c, other.c)
-        out = np.zeros_like(a)
-        for n in range(self.order + 1):
-            out[n] = sum(a[k] * b[n - k] for k in range(n + 1))
-        return Jet(out)
+        n = self.order + 1
+        outer = (a[:, None] * b[None, :]).reshape(n * n, -1)
+        return Jet((_cauchy_product_matrix(n) @ outer).reshape(a.shape))
 
     __rmul__ = __mul__
 

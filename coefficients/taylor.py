@@ -95,15 +95,20 @@ def taylor_coefficients(
         return f / (nu if f.order == JET_ORDER else nu_short)
 
     gj = g(nu)
-    pj = p_star(nu, e, g)
-    xij = xi_star(nu, e, g)
-    etaj = eta_star(nu, e, g)
-    kappaj = kappa_star(nu, e, g, kappa_form)
+
+    def g_once(x: Jet) -> Jet:
+        """g, evaluated once on ν (every transport function asks for it)."""
+        return gj if x is nu else g(x)
+
+    pj = p_star(nu, e, g_once)
+    xij = xi_star(nu, e, g_once)
+    etaj = eta_star(nu, e, g_once)
+    kappaj = kappa_star(nu, e, g_once, kappa_form)
     p, dp = per_nu(pj), per_nu(pj.derivative())
     xi, dxi = per_nu(xij), per_nu(xij.derivative())
     eta, deta = per_nu(etaj), per_nu(etaj.derivative())
     kappa, dkappa = per_nu(kappaj), per_nu(kappaj.derivative())
-    lam = per_nu(lambda_star(nu, e, g))
+    lam = per_nu(lambda_star(nu, e, g_once))
     return TaylorCoefficients(
         g0=gj[0],
         g1=gj[1],
