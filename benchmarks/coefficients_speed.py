@@ -55,7 +55,7 @@ def main() -> None:
         f.amplitude("numeric")
 
     def sweep_qc_numeric() -> None:
-        GranularShear(e=0.99, nu0=nu[:1000], eps=0.01).q_c_numeric
+        _ = GranularShear(e=0.99, nu0=nu[:1000], eps=0.01).q_c_numeric
 
     rows += [
         ("10,000-point nu0 sweep, closed forms", sweep_closed, nu.size),

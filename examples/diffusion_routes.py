@@ -40,7 +40,7 @@ def main(out: Path) -> None:
                             label="d̄1 < −1e-3 (Table 3): ill-posed")
             ax.legend(fontsize=7, loc="upper right")
     axes[-1].set_xlabel("τ")
-    fig.suptitle("ε = 0.01, e = 0.99, ν0 = 0.4, q_x = q_c = %.4f" % routes["analytic"].q_c)
+    fig.suptitle(f"ε = 0.01, e = 0.99, ν0 = 0.4, q_x = q_c = {routes['analytic'].q_c:.4f}")
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)
