@@ -1,6 +1,8 @@
 """The ``granular-tdgl`` command line.
 
-Sub-commands import only what they need: ``coefficients`` touches neither py-pde nor numba.
+Sub-commands import only what they need: ``coefficients`` touches neither py-pde nor numba;
+``bifurcation`` needs only :mod:`coefficients`, :mod:`tdgl.steady`, :mod:`tdgl.bifurcation`
+and :mod:`tdgl.bifurcation_plot` (matplotlib), none of which imports py-pde.
 """
 
 from __future__ import annotations
@@ -60,6 +62,119 @@ def _coefficients(args: argparse.Namespace) -> int:
     return 0
 
 
+_LIMITS = {
+    "nu0": "nu0 must lie in (0, 0.7)",
+    "e": "e must lie in (0, 1]",
+    "eps": "eps must be > 0",
+}
+
+
+def _in_range(name: str, value: float) -> bool:
+    if name == "nu0":
+        return 0.0 < value < 0.7
+    if name == "e":
+        return 0.0 < value <= 1.0
+    if name == "eps":
+        return value > 0.0
+    return np.isfinite(value)
+
+
+def _parse_value(name: str, text: str) -> float | np.ndarray:
+    """A number, or START:STOP:COUNT as an ascending linspace; ValueError naming --name."""
+    parts = text.split(":")
+    if len(parts) not in (1, 3):
+        msg = f"--{name} {text!r}: give a number or START:STOP:COUNT"
+        raise ValueError(msg)
+    try:
+        numbers = [float(p) for p in parts[:2]] if len(parts) == 3 else [float(parts[0])]
+    except ValueError:
+        msg = f"--{name} {text!r}: START and STOP must be numbers"
+        raise ValueError(msg) from None
+    for v in numbers:
+        if not np.isfinite(v) or not _in_range(name, v):
+            limit = _LIMITS.get(name, f"{name} must be finite")
+            msg = f"--{name} {text!r}: {v:g} is out of range ({limit})"
+            raise ValueError(msg)
+    if len(parts) == 1:
+        return numbers[0]
+    try:
+        count = int(parts[2])
+    except ValueError:
+        msg = f"--{name} {text!r}: COUNT must be an integer >= 2"
+        raise ValueError(msg) from None
+    if count < 2:
+        msg = f"--{name} {text!r}: COUNT must be an integer >= 2, got {count}"
+        raise ValueError(msg)
+    if not numbers[0] < numbers[1]:
+        msg = f"--{name} {text!r}: START must be < STOP"
+        raise ValueError(msg)
+    return np.linspace(numbers[0], numbers[1], count)
+
+
+def _bifurcation(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from tdgl import bifurcation
+
+    generic = args.sigma is not None
+    names = ("sigma", "beta", "gamma", "eps") if generic else ("nu0", "e", "eps")
+    if generic and (args.nu0 is not None or args.e is not None):
+        msg = "--sigma (generic model) cannot be combined with --nu0 or --e"
+        raise ValueError(msg)
+    if not generic and (args.beta is not None or args.gamma is not None):
+        msg = "--beta and --gamma need --sigma START:STOP:COUNT (generic model)"
+        raise ValueError(msg)
+    defaults = {
+        "nu0": "0.4",
+        "e": "0.99",
+        "eps": "0.01" if not generic else "1",
+        "beta": None,
+        "gamma": "0",
+    }
+    values: dict[str, float | np.ndarray] = {}
+    for name in names:
+        text = getattr(args, name)
+        text = defaults[name] if text is None else text
+        if text is None:
+            msg = f"--{name} is required with --sigma"
+            raise ValueError(msg)
+        values[name] = _parse_value(name, text)
+    swept = [n for n, v in values.items() if np.ndim(v) == 1]
+    if generic and swept != ["sigma"]:
+        msg = "with --sigma only σ is swept: --beta, --gamma and --eps must be single numbers"
+        if np.ndim(values["sigma"]) == 0:
+            msg = "--sigma must be a range START:STOP:COUNT"
+        raise ValueError(msg)
+    if len(swept) != 1:
+        flags = ", ".join(f"--{n}" for n in names)
+        got = ", ".join(f"--{n}" for n in swept) or "none"
+        msg = f"exactly one of {flags} must be a range START:STOP:COUNT (got {got})"
+        raise ValueError(msg)
+    prefix = Path(args.out)
+    png, csv = (prefix.with_name(prefix.name + suffix) for suffix in (".png", ".csv"))
+    existing = [str(p) for p in (png, csv) if p.exists()]
+    if existing and not args.force:
+        msg = f"--out {args.out!r}: {', '.join(existing)} exists; pass --force to overwrite"
+        raise ValueError(msg)
+    if not prefix.parent.is_dir():
+        msg = f"--out {args.out!r}: directory {str(prefix.parent)!r} does not exist"
+        raise ValueError(msg)
+    if generic:
+        sweep = bifurcation.generic_sweep(
+            values["sigma"], values["beta"], values["gamma"], values["eps"]
+        )
+    else:
+        fixed = {n: float(v) for n, v in values.items() if n != swept[0]}
+        sweep = bifurcation.granular_sweep(swept[0], values[swept[0]], **fixed)
+    from tdgl.bifurcation_plot import plot_sweep
+
+    bifurcation.write_csv(sweep, csv)
+    plot_sweep(sweep, png)
+    print(bifurcation.summary(sweep))
+    print(f"wrote {png} and {csv}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``granular-tdgl``."""
     parser = argparse.ArgumentParser(prog="granular-tdgl", description=__doc__)
@@ -72,6 +187,25 @@ def build_parser() -> argparse.ArgumentParser:
     coeff.add_argument("--g", default="henderson", help="radial distribution function")
     coeff.add_argument("--kappa", default="table", choices=("table", "appendix"))
     coeff.set_defaults(run=_coefficients)
+    bif = sub.add_parser(
+        "bifurcation",
+        help="steady branches and classes over a sweep; writes PREFIX.png and PREFIX.csv",
+        description="Sweep exactly one of --nu0, --e, --eps (granular model), or --sigma "
+        "with --beta, --gamma, --eps (generic cubic-quintic model), as START:STOP:COUNT.",
+    )
+    bif.add_argument("--nu0", default=None, help="area fraction in (0, 0.7) (default 0.4)")
+    bif.add_argument("--e", default=None, help="restitution coefficient in (0, 1] (default 0.99)")
+    bif.add_argument("--eps", default=None, help="epsilon > 0 (default 0.01; generic: 1)")
+    bif.add_argument(
+        "--sigma",
+        default=None,
+        help="generic model: sigma range (write --sigma=-0.5:0.5:201 if START < 0)",
+    )
+    bif.add_argument("--beta", default=None, help="generic model: cubic coefficient beta")
+    bif.add_argument("--gamma", default=None, help="generic model: quintic gamma (default 0)")
+    bif.add_argument("--out", required=True, help="output prefix: writes PREFIX.png, PREFIX.csv")
+    bif.add_argument("--force", action="store_true", help="overwrite existing output files")
+    bif.set_defaults(run=_bifurcation)
     return parser
 
 
