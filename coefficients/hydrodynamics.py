@@ -73,6 +73,7 @@ from .transport import (
     kappa_star,
     lambda_star,
     p_star,
+    theta0_unscaled,
     xi_star,
 )
 
@@ -395,9 +396,9 @@ def base_temperature(
     """Mean granular temperature θ0 of eq:theta0, read literally (e and ε independent).
 
     θ0 = √(π/2) ε² η*(ν0)/((1 − e²) ν0² g(ν0)): the viscous heating −P:∇v = η*θ0^{1/2}ε²/2
-    balances the dissipation χ = (1 − e²) ν0² g θ0^{3/2}/√(2π) of eq:chi. Computed here
-    (rather than imported) so that this module depends only on Table tab:subfunctions; it
-    equals the hydrodynamic-limit value √(π/2) η*/(ν0² g) when 1 − e² = ε².
+    balances the dissipation χ = (1 − e²) ν0² g θ0^{3/2}/√(2π) of eq:chi (the self-check
+    test verifies that the base state is stationary with it). It equals the hydrodynamic-limit
+    value √(π/2) η*/(ν0² g) when 1 − e² = ε².
 
     Args:
         nu0: mean area fraction ν0.
@@ -408,7 +409,7 @@ def base_temperature(
     Returns:
         θ0.
     """
-    return np.sqrt(np.pi / 2.0) * eps**2 * eta_star(nu0, e, g) / ((1.0 - e**2) * nu0**2 * g(nu0))
+    return theta0_unscaled(nu0, e, eps, g)
 
 
 def uniform_shear_state(

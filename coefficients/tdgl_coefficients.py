@@ -63,7 +63,3 @@ class TDGLCoefficients:
                 )
                 raise TypeError(msg)
 
-    @property
-    def has_hybrid_terms(self) -> bool:
-        """Whether d̄1, d̄2 were supplied (the hybrid equation), rather than the zero default."""
-        return self.d1 is not _zero or self.d2 is not _zero

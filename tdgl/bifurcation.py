@@ -186,11 +186,7 @@ class GranularSweep:
             "d": self.d,
             "r2": self.r2,
             "r4": self.r4,
-            "trivial_stable": self.stable[:, 0],
-            "amp2_node": self.amplitude2[:, 1],
-            "node_stable": _where_exists(self.amplitude2[:, 1], self.stable[:, 1]),
-            "node_stable_fourier": _where_exists(self.amplitude2[:, 1], self.stable_fourier[:, 1]),
-            "amp2_saddle": self.amplitude2[:, 2],
+            **_branch_columns(self.amplitude2, self.stable, self.stable_fourier),
         }
 
 
@@ -259,11 +255,7 @@ class GenericSweep:
             "gamma": np.full(n, self.gamma),
             "eps": np.full(n, self.eps),
             "class": self.classes,
-            "trivial_stable": self.stable[:, 0],
-            "amp2_node": self.amplitude2[:, 1],
-            "node_stable": _where_exists(self.amplitude2[:, 1], self.stable[:, 1]),
-            "node_stable_fourier": _where_exists(self.amplitude2[:, 1], self.stable_fourier[:, 1]),
-            "amp2_saddle": self.amplitude2[:, 2],
+            **_branch_columns(self.amplitude2, self.stable, self.stable_fourier),
         }
 
 
@@ -512,6 +504,19 @@ def classification_map(
 
 
 Sweep = GranularSweep | GenericSweep
+
+
+def _branch_columns(
+    amplitude2: np.ndarray, stable: np.ndarray, stable_fourier: np.ndarray
+) -> dict[str, np.ndarray]:
+    """The CSV columns of the steady branches (trivial, node, saddle) shared by both sweeps."""
+    return {
+        "trivial_stable": stable[:, 0],
+        "amp2_node": amplitude2[:, 1],
+        "node_stable": _where_exists(amplitude2[:, 1], stable[:, 1]),
+        "node_stable_fourier": _where_exists(amplitude2[:, 1], stable_fourier[:, 1]),
+        "amp2_saddle": amplitude2[:, 2],
+    }
 
 
 def _where_exists(amplitude2: np.ndarray, flag: np.ndarray) -> np.ndarray:
