@@ -149,7 +149,8 @@ class _Runner:
         end = min(max(span[1], t_end), self.drop_time)
         if end > begin:
             result = require_wellposed(eq, (begin, end),
-                                       allow_illposed=self.solver.control.allow_illposed)
+                                       allow_illposed=self.solver.control.allow_illposed,
+                                       wellposed_after=self.drop_time)
             self.solver.info["wellposedness"] = result.describe() or "well posed"
         self.checked_until = max(self.checked_until, end)
 

@@ -15,7 +15,7 @@ neighbouring good points. The solver repeats the check at the quadrature nodes o
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -175,13 +175,17 @@ def _refine_edge(eq: Any, good: float, bad: float, iterations: int = 40) -> floa
 
 
 def require_wellposed(eq: Any, t_range: tuple[float, float], *,
-                      allow_illposed: bool = False) -> WellPosedness:
+                      allow_illposed: bool = False,
+                      wellposed_after: float = np.inf) -> WellPosedness:
     """Refuse (:class:`~tdgl.IllPosedError`) or warn if ``eq`` is ill posed over the run.
 
     Args:
         eq: the TDGL equation.
-        t_range: the span of the run.
+        t_range: the span to check.
         allow_illposed: warn instead of raising.
+        wellposed_after: a time from which the run is known to be well posed (the solver's
+            drop time of the ξ-terms); an interval reaching the end of ``t_range`` at that time
+            then has ``t_safe = wellposed_after`` instead of ``inf``.
 
     Returns:
         The result of :func:`check_wellposed`.
@@ -189,6 +193,8 @@ def require_wellposed(eq: Any, t_range: tuple[float, float], *,
     result = check_wellposed(eq, t_range)
     if result.ok:
         return result
+    if not np.isfinite(result.t_safe) and t_range[1] >= wellposed_after:
+        result = replace(result, t_safe=float(wellposed_after))
     advice = (f"start the run at t ≥ {result.t_safe:.6g} (t_range=({result.t_safe:.6g}, ...)) "
               if np.isfinite(result.t_safe) else "")
     msg = (f"{type(eq).__name__} is ill posed: {result.describe()}. To proceed, {advice}"

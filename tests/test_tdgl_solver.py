@@ -98,6 +98,28 @@ def test_illposed_d1_is_refused_with_interval():
         tdgl.solve(eq, state, 0.5, allow_illposed=True)
 
 
+def test_decaying_negative_d1_has_a_finite_safe_start():
+    """d1 < 0 that decays without changing sign (as the granular d̄1 does): the run becomes
+    well posed once the ξ-terms are dropped, so t_safe is the drop time, not inf."""
+
+    def d1(t):
+        t = np.asarray(t)
+        return -t * np.exp(-40.0 * t**2)  # negative for every τ > 0, decaying to -0
+
+    eq = tdgl.HybridTDGL(0.1, 1.0, -1.0, d1=d1)
+    state = field_2d(lambda x, z: 0.1 + 0.01 * np.cos(2 * np.pi * x / 6))
+    with pytest.raises(tdgl.IllPosedError) as err:
+        tdgl.solve(eq, state, 5.0)
+    t_safe = err.value.t_safe
+    assert 0.3 < t_safe < 5.0
+    # dropping d1 from t_safe on changes a mode by at most the tolerance: |∫ d1| k² small
+    tau = np.linspace(t_safe, 5.0, 20001)
+    k2 = (np.pi / (6.0 / 8)) ** 2
+    assert np.trapezoid(np.abs(d1(tau)), tau) * k2 < 1e-6
+    _, info = tdgl.solve(eq, state, (t_safe, 5.0), ret_info=True)
+    assert any("ξ-terms from" in s for s in info["solver"]["skipped"])
+
+
 def test_poles_and_indefinite_tensor_are_refused():
     state = field_2d(lambda x, z: 0.1 + 0.01 * np.cos(2 * np.pi * x / 6))
     pole = tdgl.HybridTDGL(0.1, 1.0, -1.0, d1=lambda t: 1.0 / (np.asarray(t) - 0.5))
