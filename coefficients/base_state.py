@@ -41,13 +41,15 @@ class BaseState:
         e, nu0, eps = np.broadcast_arrays(
             np.asarray(e, float), np.asarray(nu0, float), np.asarray(eps, float)
         )
+        if e.ndim == 0:  # one point: numpy scalars, far cheaper than 0-d arrays
+            e, nu0, eps = e[()], nu0[()], eps[()]
         th = theta0(nu0, e, g)
         return cls(e, nu0, eps, th, taylor_coefficients(nu0, e, th, g, kappa_form))
 
     @property
     def shape(self) -> tuple[int, ...]:
         """The common shape of the parameter arrays."""
-        return self.nu0.shape
+        return np.shape(self.nu0)
 
     @property
     def J(self) -> np.ndarray:
