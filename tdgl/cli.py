@@ -2,16 +2,20 @@
 
 Sub-commands import only what they need: ``coefficients`` touches neither py-pde nor numba;
 ``bifurcation`` needs only :mod:`coefficients`, :mod:`tdgl.steady`, :mod:`tdgl.bifurcation`
-and :mod:`tdgl.bifurcation_plot` (matplotlib), none of which imports py-pde.
+and :mod:`tdgl.bifurcation_plot` (matplotlib), none of which imports py-pde. ``run``
+(:mod:`tdgl.run`) runs a scene (:mod:`tdgl.scene`, docs/scenes.md).
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import time
 from collections.abc import Sequence
 
 import numpy as np
+
+_STARTED = time.perf_counter()
 
 
 def _coefficients(args: argparse.Namespace) -> int:
@@ -175,6 +179,30 @@ def _bifurcation(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from tdgl import run as runner
+    from tdgl import scene as scenes
+
+    if args.resume and args.scene is None:
+        out = Path(args.out or scenes.Output().directory)
+        if not (out / runner.FILENAME).is_file():
+            msg = f"--resume: there is no run to resume in {str(out)!r}"
+            raise ValueError(msg)
+        scene = runner.stored_scene(out / runner.FILENAME)
+    else:
+        scene = scenes.default_scene() if args.scene is None else scenes.load_scene(args.scene)
+    if args.quick:
+        scene = scenes.quick(scene)
+    result = runner.run(scene, out=None if args.out is None else Path(args.out),
+                        overwrite=args.overwrite, resume=args.resume,
+                        progress=not args.no_progress, plots=False if args.no_plots else None,
+                        started=_STARTED)
+    print(runner.summary(result))
+    return 130 if result.status == "interrupted" else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``granular-tdgl``."""
     parser = argparse.ArgumentParser(prog="granular-tdgl", description=__doc__)
@@ -206,6 +234,27 @@ def build_parser() -> argparse.ArgumentParser:
     bif.add_argument("--out", required=True, help="output prefix: writes PREFIX.png, PREFIX.csv")
     bif.add_argument("--force", action="store_true", help="overwrite existing output files")
     bif.set_defaults(run=_bifurcation)
+    run = sub.add_parser(
+        "run",
+        help="run a scene (default: the built-in granular hybrid scene); writes run.h5 + PNGs",
+        description="Run a TDGL scene with a progress bar, writing OUT/run.h5 (py-pde "
+        "FileStorage) as it goes and PNG plots at the end. Ctrl-C leaves a readable file; "
+        "--resume continues it. See docs/scenes.md.",
+    )
+    run.add_argument("scene", nargs="?", default=None,
+                     help="a TOML scene file (default: the built-in scene)")
+    run.add_argument("--out", default=None,
+                     help="output directory (default: the scene's output.directory, "
+                     "./granular-tdgl-out)")
+    run.add_argument("--overwrite", "--force", action="store_true",
+                     help="replace an existing run in the output directory")
+    run.add_argument("--resume", action="store_true",
+                     help="continue the run stored in the output directory")
+    run.add_argument("--quick", action="store_true",
+                     help="quick mode: at most 32 points per axis, two output intervals")
+    run.add_argument("--no-progress", action="store_true", help="no progress bar")
+    run.add_argument("--no-plots", action="store_true", help="do not write the PNG plots")
+    run.set_defaults(run=_run)
     return parser
 
 

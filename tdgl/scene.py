@@ -1,0 +1,430 @@
+"""Scenes: everything one TDGL run needs, as frozen dataclasses read from TOML.
+
+A scene file has the tables ``[model]``, ``[equation]``, ``[domain]``, ``[initial]``,
+``[time]``, ``[solver]``, ``[stop]`` and ``[output]``; every key is optional except where the
+chosen kind needs it (see ``docs/scenes.md`` for the schema and the built-in default,
+:func:`default_scene`). Loading validates every value and fails with :class:`SceneError`
+naming the key (``domain.points[1]``); unknown keys are errors, not ignored.
+
+This module is pure Python (tomllib, math): checks that need the coefficients (the grid
+against the diffusion length) live in :mod:`tdgl.problem`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+MIN_POINTS_PER_LENGTH = 4
+"""The grid must have at least this many points per diffusion length √(|d|/|σ|)."""
+QUICK_POINTS = 32
+"""Quick mode: at most this many points per axis (lengths shrink with the points)."""
+QUICK_INTERVALS = 2
+"""Quick mode: the run ends after this many output intervals."""
+
+
+class SceneError(ValueError):
+    """A scene value is missing, unknown or out of range; the message names the key."""
+
+
+@dataclass(frozen=True)
+class Model:
+    """The model: granular parameters (eq:theta0, Table 1) or explicit TDGL coefficients.
+
+    Args:
+        kind: "granular" (coefficients from :class:`~coefficients.GranularShear`) or
+            "coefficients" (the numbers below).
+        e: restitution coefficient (granular).
+        nu0: mean area fraction ν0 (granular; for "coefficients" only used, if given, to
+            reconstruct ν).
+        eps: ε, the shear rate; multiplies the quintic term (eq:GL5_red).
+        method: route of the granular coefficients: "analytic", "numeric", "integrated".
+        qx: stream-wise wave number of the non-layering mode (default q_c, docs/errata.md).
+        sigma, d, beta, gamma: σ_c, d̄, β̄, γ̄ ("coefficients").
+        d1, d2: constant d̄1, d̄2 of the hybrid equation ("coefficients").
+        q_c, nu_q: carrier wave number and density component of φ^L_qc, to reconstruct ν
+            for "coefficients" (with nu0).
+    """
+
+    kind: str = "granular"
+    e: float = 0.99
+    nu0: float | None = 0.4
+    eps: float = 0.01
+    method: str = "analytic"
+    qx: float | None = None
+    sigma: float = 1.0
+    d: float = 1.0
+    beta: float = -1.0
+    gamma: float = 0.0
+    d1: float = 0.0
+    d2: float = 0.0
+    q_c: float | None = None
+    nu_q: float | None = None
+
+
+@dataclass(frozen=True)
+class Equation:
+    """Which TDGL equation, and what to do where the hybrid one is ill posed.
+
+    Args:
+        kind: "layering" (1D, eq:red_TDGL3_layer / eq:GL5_red) or "hybrid" (2D,
+            eq:hybrid_GL3_red / eq:hybrid_GL5_red).
+        order: "cubic" (γ = 0) or "cubic-quintic".
+        illposed: "start-after" (start at the first time t_safe after which the run is well
+            posed), "refuse" (stop with the intervals named) or "allow" (integrate through).
+    """
+
+    kind: str = "hybrid"
+    order: str = "cubic-quintic"
+    illposed: str = "start-after"
+
+
+@dataclass(frozen=True)
+class Domain:
+    """The periodic domain in the slow variables (ξ, ζ) = ε(x, y) (1D: ζ only).
+
+    Args:
+        length: the lengths, one per axis (2D: [L_ξ, L_ζ]).
+        points: grid points, one per axis.
+        unit: "zeta" (lengths in ζ) or "critical_wavelength" (in units of 2π/q_c, so that
+            the carrier e^{i q_c ζ} is periodic when the length is an integer).
+    """
+
+    length: tuple[float, ...] = (10.0, 20.0)
+    points: tuple[int, ...] = (64, 128)
+    unit: str = "critical_wavelength"
+
+
+@dataclass(frozen=True)
+class Initial:
+    """The initial amplitude Ā(ξ, ζ, τ_start); lengths are in ``domain.unit``.
+
+    Args:
+        kind: "noise" (seeded complex Gaussian noise), "plane_wave" (a e^{i 2π m ζ/L_ζ}),
+            "bump" (a exp(−|z − z0|²/(2w²)) + background) or "file".
+        amplitude: a, the rms of the noise or the peak of the wave and the bump.
+        seed: seed of numpy's default generator (noise).
+        correlation: Gaussian correlation lengths of the noise per axis (0: white).
+        mode: m, periods of the plane wave along ζ (an integer, so it is periodic).
+        center: z0 of the bump per axis (default: the domain centre).
+        width: w of the bump.
+        background: constant added to the bump.
+        path: a ``.npy`` array or an HDF5 file of a previous run (relative to the scene).
+        frame: which frame of an HDF5 file (default: the last).
+    """
+
+    kind: str = "noise"
+    amplitude: float = 1e-3
+    seed: int = 1
+    correlation: tuple[float, ...] = ()
+    mode: int = 1
+    center: tuple[float, ...] = ()
+    width: float = 1.0
+    background: float = 0.0
+    path: str = ""
+    frame: int = -1
+
+
+@dataclass(frozen=True)
+class Time:
+    """The time span in τ = ε²t and the output interval.
+
+    Args:
+        start: τ at the initial state (``illposed = "start-after"`` may move it later).
+        end: τ at which the run ends (unless stopped earlier, see :class:`Stop`).
+        interval: τ between stored frames; every segment is one solver call.
+        dt: the first trial step of each segment (the same each time, so that a resumed run
+            takes the same steps as an uninterrupted one).
+    """
+
+    start: float = 0.0
+    end: float = 2.0e5
+    interval: float = 2.0e3
+    dt: float = 1e-3
+
+
+@dataclass(frozen=True)
+class Solver:
+    """Options of the ETDRK4 solver (:class:`tdgl.solver.ETDRK4Solver`).
+
+    Args:
+        tolerance: local error tolerance.
+        symbols: "spectral" or "stencil".
+        amplitude_bound: max|Ā| at which the run is stopped as a blow-up.
+        hybrid_tol: bound for dropping the ξ-terms (default 0.1·tolerance).
+    """
+
+    tolerance: float = 1e-6
+    symbols: str = "spectral"
+    amplitude_bound: float = 1e6
+    hybrid_tol: float | None = None
+
+
+@dataclass(frozen=True)
+class Stop:
+    """When the weakly nonlinear expansion is said to break down (docs/scenes.md).
+
+    Args:
+        validity: f, the largest relative perturbation of the base state allowed:
+            max(|δν|/ν0, |δu|/√θ0, |δw|/√θ0, |δθ|/θ0) ≤ f with the perturbation
+            reconstructed from Ā (eq:neutral, eq:A_bar); 0 switches the check off. Needs
+            the granular model.
+        max_amplitude: stop at max|Ā| ≥ this instead (any model; 0: off).
+    """
+
+    validity: float = 0.1
+    max_amplitude: float = 0.0
+
+
+@dataclass(frozen=True)
+class Output:
+    """What is written.
+
+    Args:
+        directory: the output directory (``run.h5`` and the PNG plots).
+        plots: write the PNG plots.
+        points_per_wavelength: the reconstructed ν is drawn on a grid refined (by Fourier
+            interpolation of Ā) to at least this many points per critical wavelength.
+    """
+
+    directory: str = "granular-tdgl-out"
+    plots: bool = True
+    points_per_wavelength: int = 16
+
+
+@dataclass(frozen=True)
+class Scene:
+    """One run: model, equation, domain, initial condition, time, solver, stop, output.
+
+    Args:
+        name: a label for summaries and plots.
+        base: the directory relative to which ``initial.path`` is read.
+    """
+
+    name: str = "default"
+    model: Model = field(default_factory=Model)
+    equation: Equation = field(default_factory=Equation)
+    domain: Domain = field(default_factory=Domain)
+    initial: Initial = field(default_factory=Initial)
+    time: Time = field(default_factory=Time)
+    solver: Solver = field(default_factory=Solver)
+    stop: Stop = field(default_factory=Stop)
+    output: Output = field(default_factory=Output)
+    base: str = "."
+
+    @property
+    def dim(self) -> int:
+        """int: 2 for the hybrid equation, 1 for the layering one"""
+        return 2 if self.equation.kind == "hybrid" else 1
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene as plain data (lists for tuples); :func:`scene_from_dict` inverts it."""
+        return dataclasses.asdict(self)
+
+
+_SECTIONS: dict[str, type] = {"model": Model, "equation": Equation, "domain": Domain,
+                              "initial": Initial, "time": Time, "solver": Solver,
+                              "stop": Stop, "output": Output}
+_CHOICES = {
+    "model.kind": ("granular", "coefficients"),
+    "model.method": ("analytic", "numeric", "integrated"),
+    "equation.kind": ("layering", "hybrid"),
+    "equation.order": ("cubic", "cubic-quintic"),
+    "equation.illposed": ("start-after", "refuse", "allow"),
+    "domain.unit": ("zeta", "critical_wavelength"),
+    "initial.kind": ("noise", "plane_wave", "bump", "file"),
+    "solver.symbols": ("spectral", "stencil"),
+}
+_POSITIVE = {"model.eps", "domain.length", "domain.points", "initial.width", "time.interval",
+             "time.dt", "solver.tolerance", "solver.amplitude_bound", "solver.hybrid_tol",
+             "output.points_per_wavelength"}
+_NON_NEGATIVE = {"initial.amplitude", "initial.correlation", "stop.validity",
+                 "stop.max_amplitude"}
+
+
+def default_scene() -> Scene:
+    """The built-in scene: granular hybrid 2D, ν0 = 0.4, e = 0.99, ε = 0.01, seeded noise.
+
+    The noise is correlated along ξ over a quarter of the domain (white along ζ), so that
+    the layers (bands of ν along y) come out with a visible undulation along the flow; the
+    run goes on until the weakly nonlinear expansion breaks down (:class:`Stop`).
+    """
+    return Scene(initial=Initial(correlation=(2.5, 0.0)))
+
+
+def load_scene(path: str | Path) -> Scene:
+    """Read and validate a TOML scene file.
+
+    Args:
+        path: the file.
+
+    Returns:
+        The scene, with ``base`` set to the file's directory.
+    """
+    path = Path(path)
+    if not path.is_file():
+        msg = f"scene file {str(path)!r} does not exist"
+        raise SceneError(msg)
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as err:
+        msg = f"scene file {str(path)!r} is not valid TOML: {err}"
+        raise SceneError(msg) from None
+    data.setdefault("name", path.stem)
+    data.setdefault("base", str(path.parent.resolve()))
+    return scene_from_dict(data)
+
+
+def scene_from_dict(data: dict[str, Any]) -> Scene:
+    """Build and validate a scene from plain data (a parsed TOML file or :meth:`to_dict`).
+
+    Args:
+        data: tables keyed by section name, and optionally ``name`` and ``base``.
+
+    Returns:
+        The validated scene.
+    """
+    unknown = sorted(set(data) - {*_SECTIONS, "name", "base"})
+    if unknown:
+        msg = f"unknown key {unknown[0]!r} (sections: {', '.join(_SECTIONS)})"
+        raise SceneError(msg)
+    sections = {name: _section(name, cls, data.get(name, {})) for name, cls in _SECTIONS.items()}
+    scene = Scene(name=_text("name", data.get("name", "scene")),
+                  base=_text("base", data.get("base", ".")), **sections)
+    _check_consistency(scene)
+    return scene
+
+
+def _section(name: str, cls: type, table: Any) -> Any:
+    """One section: unknown keys, types and ranges checked, tuples for lists."""
+    if not isinstance(table, dict):
+        msg = f"{name} must be a table, got {table!r}"
+        raise SceneError(msg)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(table) - set(fields))
+    if unknown:
+        msg = f"unknown key '{name}.{unknown[0]}' (known: {', '.join(fields)})"
+        raise SceneError(msg)
+    defaults = cls()
+    values = {}
+    for key, value in table.items():
+        values[key] = _value(f"{name}.{key}", value, getattr(defaults, key))
+    return cls(**values)
+
+
+def _value(key: str, value: Any, default: Any) -> Any:
+    """Check one value against the type of its default and the range rules of ``key``."""
+    if value is None and default is None:
+        return None
+    if isinstance(default, tuple):
+        if not isinstance(value, list | tuple):
+            msg = f"{key} must be a list, got {value!r}"
+            raise SceneError(msg)
+        kind = int if key == "domain.points" else float
+        return tuple(_scalar(f"{key}[{i}]", v, kind, key) for i, v in enumerate(value))
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            msg = f"{key} must be true or false, got {value!r}"
+            raise SceneError(msg)
+        return value
+    if isinstance(default, str):
+        value = _text(key, value)
+        if key in _CHOICES and value not in _CHOICES[key]:
+            msg = f"{key} = {value!r} is not one of {', '.join(map(repr, _CHOICES[key]))}"
+            raise SceneError(msg)
+        return value
+    kind = int if isinstance(default, int) else float
+    return _scalar(key, value, kind, key)
+
+
+def _scalar(key: str, value: Any, kind: type, rule: str) -> float | int:
+    """A finite number of the given kind, within the range rule of ``rule``."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        msg = f"{key} must be a number, got {value!r}"
+        raise SceneError(msg)
+    if kind is int and not isinstance(value, int):
+        msg = f"{key} must be an integer, got {value!r}"
+        raise SceneError(msg)
+    if not math.isfinite(value):
+        msg = f"{key} must be finite, got {value!r}"
+        raise SceneError(msg)
+    if rule in _POSITIVE and not value > 0:
+        msg = f"{key} must be > 0, got {value!r}"
+        raise SceneError(msg)
+    if rule in _NON_NEGATIVE and value < 0:
+        msg = f"{key} must be >= 0, got {value!r}"
+        raise SceneError(msg)
+    return kind(value)
+
+
+def _text(key: str, value: Any) -> str:
+    if not isinstance(value, str):
+        msg = f"{key} must be a string, got {value!r}"
+        raise SceneError(msg)
+    return value
+
+
+def _check_consistency(scene: Scene) -> None:
+    """Rules that involve more than one key."""
+    m, dom, ini, t = scene.model, scene.domain, scene.initial, scene.time
+    dim = scene.dim
+    for key, value in (("domain.length", dom.length), ("domain.points", dom.points)):
+        if len(value) != dim:
+            msg = (f"{key} must have {dim} entr{'ies' if dim == 2 else 'y'} for the "
+                   f"{scene.equation.kind} equation, got {list(value)}")
+            raise SceneError(msg)
+    for key, value in (("initial.correlation", ini.correlation), ("initial.center", ini.center)):
+        if value and len(value) != dim:
+            msg = f"{key} must have {dim} entries (or be left out), got {list(value)}"
+            raise SceneError(msg)
+    if m.kind == "granular":
+        if m.nu0 is None or not 0 < m.nu0 < 0.7:
+            msg = f"model.nu0 must lie in (0, 0.7) for the granular model, got {m.nu0!r}"
+            raise SceneError(msg)
+        if not 0 < m.e <= 1:
+            msg = f"model.e must lie in (0, 1], got {m.e!r}"
+            raise SceneError(msg)
+    elif dom.unit == "critical_wavelength" and m.q_c is None:
+        msg = ("domain.unit = 'critical_wavelength' needs model.q_c for model.kind = "
+               "'coefficients' (or use domain.unit = 'zeta')")
+        raise SceneError(msg)
+    if not t.end > t.start:
+        msg = f"time.end must be > time.start = {t.start!r}, got {t.end!r}"
+        raise SceneError(msg)
+    if ini.kind == "plane_wave" and not abs(ini.mode) < dom.points[-1] / 2:
+        msg = f"initial.mode = {ini.mode} must be below half of domain.points[-1]"
+        raise SceneError(msg)
+    if ini.kind == "file":
+        if not ini.path:
+            msg = "initial.path is required for initial.kind = 'file'"
+            raise SceneError(msg)
+        if not initial_path(scene).is_file():
+            msg = f"initial.path: file {str(initial_path(scene))!r} does not exist"
+            raise SceneError(msg)
+
+
+def initial_path(scene: Scene) -> Path:
+    """``initial.path`` resolved against the scene's directory."""
+    path = Path(scene.initial.path)
+    return path if path.is_absolute() else Path(scene.base) / path
+
+
+def quick(scene: Scene) -> Scene:
+    """The scene in quick mode: at most :data:`QUICK_POINTS` points per axis (lengths scaled
+    with them, so the grid spacing and its checks are unchanged) and
+    :data:`QUICK_INTERVALS` output intervals. A file initial condition keeps its grid."""
+    if scene.initial.kind == "file":
+        points, length = scene.domain.points, scene.domain.length
+    else:
+        points = tuple(min(n, QUICK_POINTS) for n in scene.domain.points)
+        length = tuple(L * p / n for L, p, n in zip(scene.domain.length, points,
+                                                     scene.domain.points, strict=True))
+    t = scene.time
+    end = min(t.end, t.start + QUICK_INTERVALS * t.interval)
+    return dataclasses.replace(
+        scene, domain=dataclasses.replace(scene.domain, points=points, length=length),
+        time=dataclasses.replace(t, end=end))
