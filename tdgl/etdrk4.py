@@ -6,7 +6,10 @@ Design note
 eq:hybrid_GL3_red, eq:hybrid_GL5_red) read ``∂τ Â = L(τ) Â + N̂(A)`` with the diagonal,
 complex linear part ``L(τ) = σ + d s_ζζ + d1(τ) s_ξξ + d2(τ) s_ξζ`` (``s`` the Fourier symbols
 of the derivatives, :mod:`tdgl.operators`) and ``N(A) = βA|A|² + εγA|A|⁴`` evaluated
-pseudo-spectrally (numpy/scipy FFT, no dealiasing, no numba). A step is the Cox–Matthews
+pseudo-spectrally (scipy FFT, no dealiasing). The element-wise work of a stage (nonlinear
+term, stage combinations, max-norms, φ-weights) is done by small fused numba kernels, cached
+on disk (compiled once per machine, a few seconds; ``FFT_WORKERS`` sets scipy.fft's threads).
+A step is the Cox–Matthews
 ETDRK4 scheme (stages at 0, h/2, h/2, h; weights φ1 − 3φ2 + 4φ3, 2φ2 − 4φ3, 4φ3 − φ2).
 
 *Time dependence at fourth order.* Over a step [t, t+h] we form the exact integrating
@@ -51,18 +54,120 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
+import numba
 import numpy as np
 from scipy import fft
 
 from . import operators
 from .errors import BlowUpError, IllPosedError
-from .phi_functions import phi_functions
+from .phi_functions import phi_scalar
 from .wellposedness import bad_points, check_grid, evaluate, intervals_of
 
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(4)
 _CACHE_SIZE = 32
 _STEP_GRID = 8
 """Adaptive steps are rounded down to powers of 2^(1/_STEP_GRID)."""
+FFT_WORKERS = 1
+"""Threads of scipy.fft (1: single-threaded, like py-pde's numba solvers; -1: all cores)."""
+
+
+def _fftn(x: np.ndarray, axes: tuple[int, ...], overwrite: bool = False) -> np.ndarray:
+    return fft.fftn(x, axes=axes, workers=FFT_WORKERS, overwrite_x=overwrite)
+
+
+def _ifftn(x: np.ndarray, axes: tuple[int, ...], overwrite: bool = False) -> np.ndarray:
+    return fft.ifftn(x, axes=axes, workers=FFT_WORKERS, overwrite_x=overwrite)
+
+
+# fused element-wise kernels (one pass over memory each; cached on disk by numba) ---------------
+@numba.njit(cache=True, nogil=True)
+def _nonlinear_kernel(u, beta, quintic, has_quintic, out):  # pragma: no cover - compiled
+    """out = βu|u|² (+ εγ u|u|⁴) for flat complex arrays (out may be u)."""
+    for i in range(u.size):
+        a = u[i]
+        a2 = a.real * a.real + a.imag * a.imag
+        c = beta * a2
+        if has_quintic:
+            c += quintic * a2 * a2
+        out[i] = c * a
+
+
+@numba.njit(cache=True, nogil=True)
+def _stage_a_kernel(e2, uh, q, fu, eu, out):  # pragma: no cover - compiled
+    """eu = E2·Û and out = eu + Q·F̂u (the first ETDRK4 stage)."""
+    for i in range(uh.size):
+        x = e2[i] * uh[i]
+        eu[i] = x
+        out[i] = x + q[i] * fu[i]
+
+
+@numba.njit(cache=True, nogil=True)
+def _axpy_kernel(x, q, f, out):  # pragma: no cover - compiled
+    """out = x + Q·F̂ (the second ETDRK4 stage)."""
+    for i in range(x.size):
+        out[i] = x[i] + q[i] * f[i]
+
+
+@numba.njit(cache=True, nogil=True)
+def _stage_c_kernel(e2, ah, q, fb, fu, out):  # pragma: no cover - compiled
+    """out = E2·â + Q·(2F̂b − F̂u) (the third ETDRK4 stage)."""
+    for i in range(ah.size):
+        out[i] = e2[i] * ah[i] + q[i] * (2.0 * fb[i] - fu[i])
+
+
+@numba.njit(cache=True, nogil=True)
+def _combine_kernel(e, uh, b1, fu, b2, fa, fb, b4, fc, out):  # pragma: no cover - compiled
+    """out = E·Û + b1·F̂u + b2·(F̂a + F̂b) + b4·F̂c (the ETDRK4 update)."""
+    for i in range(uh.size):
+        out[i] = e[i] * uh[i] + b1[i] * fu[i] + b2[i] * (fa[i] + fb[i]) + b4[i] * fc[i]
+
+
+@numba.njit(cache=True, nogil=True)
+def _max_abs_kernel(x):  # pragma: no cover - compiled
+    """max|x| of a flat complex array (NaN if any entry is NaN)."""
+    m = 0.0
+    for i in range(x.size):
+        a = x[i]
+        v = a.real * a.real + a.imag * a.imag
+        if v > m or v != v:
+            m = v
+            if v != v:
+                return math.nan
+    return math.sqrt(m)
+
+
+@numba.njit(cache=True, nogil=True)
+def _max_abs_diff_kernel(x, y):  # pragma: no cover - compiled
+    """max|x − y| of flat complex arrays (NaN if any difference is NaN)."""
+    m = 0.0
+    for i in range(x.size):
+        a = x[i] - y[i]
+        v = a.real * a.real + a.imag * a.imag
+        if v > m or v != v:
+            m = v
+            if v != v:
+                return math.nan
+    return math.sqrt(m)
+
+
+@numba.njit(cache=True, nogil=True)
+def _weights_kernel(z, h, e, e2, q, b1, b2, b4):  # pragma: no cover - compiled
+    """E = φ0(z), E2 = φ0(z/2), Q = (h/2)φ1(z/2), b1 = h(φ1 − 3φ2 + 4φ3), b2 = h(2φ2 − 4φ3),
+    b4 = h(4φ3 − φ2), all of z = hL̄ (Cox–Matthews ETDRK4)."""
+    for i in range(z.size):
+        p0, p1, p2, p3 = phi_scalar(z[i])
+        h0, h1, _, _ = phi_scalar(0.5 * z[i])
+        e[i] = p0
+        e2[i] = h0
+        q[i] = 0.5 * h * h1
+        b1[i] = h * (p1 - 3.0 * p2 + 4.0 * p3)
+        b2[i] = h * (2.0 * p2 - 4.0 * p3)
+        b4[i] = h * (4.0 * p3 - p2)
+
+
+def max_abs(x: np.ndarray) -> float:
+    """max|x| of a complex array (one pass, NaN-propagating)."""
+    return float(_max_abs_kernel(x.reshape(-1)))
 
 
 @dataclass(frozen=True)
@@ -76,6 +181,8 @@ class StepControl:
         dt_max: the largest step allowed.
         amplitude_bound: max|A| beyond which the run stops with a BlowUpError.
         allow_illposed: integrate through ill-posed d1, d2 instead of raising.
+        max_steps: the most (accepted and rejected) steps of one run; more raise a
+            BlowUpError (the step size is too small for the span: the run would not end).
     """
 
     tolerance: float = 1e-6
@@ -84,6 +191,7 @@ class StepControl:
     dt_max: float = math.inf
     amplitude_bound: float = 1e6
     allow_illposed: bool = False
+    max_steps: int = 1_000_000
 
 
 class SpectralProblem:
@@ -131,11 +239,17 @@ class SpectralProblem:
 
     def nonlinear(self, u: np.ndarray) -> np.ndarray:
         """N̂ = FFT(βA|A|² + εγA|A|⁴) of the physical field ``u`` (no quintic work if εγ = 0)."""
-        a2 = u.real**2 + u.imag**2
-        n = self.beta * a2
-        if self.quintic != 0:
-            n = n + self.quintic * a2 * a2
-        return fft.fftn(n * u, axes=self.axes)
+        n = np.empty_like(u, dtype=complex)
+        _nonlinear_kernel(np.ascontiguousarray(u, dtype=complex).reshape(-1), self.beta,
+                          self.quintic, self.quintic != 0, n.reshape(-1))
+        return _fftn(n, self.axes, overwrite=True)
+
+    def nonlinear_spectral(self, vh: np.ndarray) -> np.ndarray:
+        """N̂ of the field whose Fourier coefficients are ``vh`` (two FFTs, one fused pass)."""
+        v = _ifftn(vh, self.axes)
+        flat = v.reshape(-1)
+        _nonlinear_kernel(flat, self.beta, self.quintic, self.quintic != 0, flat)
+        return _fftn(v, self.axes, overwrite=True)
 
 
 def hybrid_drop_time(problem: SpectralProblem, t_range: tuple[float, float],
@@ -193,10 +307,10 @@ class ETDRK4:
     def _weights(self, z: np.ndarray, h: float) -> tuple[np.ndarray, ...]:
         """E, E2, Q and the weights b1, b2, b4 of Cox–Matthews ETDRK4 for z = hL̄."""
         self.info["phi_evaluations"] += 1
-        e, phi1, phi2, phi3 = phi_functions(z)
-        e2, half1, _, _ = phi_functions(0.5 * z)
-        return (e, e2, 0.5 * h * half1, h * (phi1 - 3 * phi2 + 4 * phi3),
-                h * (2 * phi2 - 4 * phi3), h * (4 * phi3 - phi2))
+        z = np.ascontiguousarray(z, dtype=complex)
+        weights = tuple(np.empty_like(z) for _ in range(6))
+        _weights_kernel(z.reshape(-1), h, *(w.reshape(-1) for w in weights))
+        return weights
 
     def _constant_weights(self, h: float) -> tuple[np.ndarray, ...]:
         """The weights for the constant linear part, cached keyed on h."""
@@ -212,17 +326,35 @@ class ETDRK4:
         return weights
 
     def _hybrid_weights(self, t: float, h: float) -> tuple[tuple[np.ndarray, ...], list[Any]]:
-        """Weights for the step-mean operator L̄ and the remainders (L(τ) − L̄) at the stages."""
+        """Weights for the step-mean operator L̄ and the remainders (L(τ) − L̄) at the stages.
+
+        Weights are cached keyed on (h, mean d1, mean d2), so that d1, d2 constant over the
+        run cost no φ evaluations after the first step; constant d1, d2 have no remainders.
+        """
         p = self.problem
         times = np.concatenate([t + 0.5 * h * (1 + _GL_NODES), [t, t + 0.5 * h, t + h]])
         d1v, d2v = evaluate(p.d1, times), evaluate(p.d2, times)
         self._check_coefficients(times, d1v, d2v)
-        w = 0.5 * _GL_WEIGHTS
-        mean1, mean2 = np.dot(w, d1v[:4]), np.dot(w, d2v[:4])
-        remainders = [(d1v[4 + i] - mean1) * p.s_xx + (d2v[4 + i] - mean2) * p.s_xz
-                      for i in range(3)]
-        z = h * (p.linear0 + mean1 * p.s_xx + mean2 * p.s_xz)
-        return self._weights(z, h), remainders
+        if np.all(d1v == d1v[0]) and np.all(d2v == d2v[0]):
+            mean1, mean2 = complex(d1v[0]), complex(d2v[0])
+            remainders: list[Any] = [None, None, None]
+        else:
+            w = 0.5 * _GL_WEIGHTS
+            mean1, mean2 = complex(np.dot(w, d1v[:4])), complex(np.dot(w, d2v[:4]))
+            remainders = [(d1v[4 + i] - mean1) * p.s_xx + (d2v[4 + i] - mean2) * p.s_xz
+                          for i in range(3)]
+        key = (h, mean1, mean2)
+        weights = self._cache.get(key)
+        if weights is None:
+            z = h * (p.linear0 + mean1 * p.s_xx + mean2 * p.s_xz)
+            weights = self._weights(z, h)
+            self._cache[key] = weights
+            if len(self._cache) > _CACHE_SIZE:
+                self._cache.popitem(last=False)
+        else:
+            self.info["phi_reused"] += 1
+            self._cache.move_to_end(key)
+        return weights, remainders
 
     def _check_coefficients(self, times: np.ndarray, d1v: np.ndarray, d2v: np.ndarray) -> None:
         """Refuse to step where the diffusion tensor is ill posed (unless allowed)."""
@@ -235,6 +367,9 @@ class ETDRK4:
             msg = (f"ill-posed coefficients met during the run: {result.describe()}; pass "
                    "allow_illposed=True to integrate anyway")
             raise IllPosedError(msg, intervals=list(result.intervals), t_safe=result.t_safe)
+
+    def _illposed_cause(self, t: float) -> str | None:
+        return _illposed_cause_text(self.problem, t) if t < self.drop_time else None
 
     # one step -------------------------------------------------------------------------------
     def step(self, uh: np.ndarray, nu: np.ndarray, t: float, h: float) -> np.ndarray:
@@ -260,17 +395,23 @@ class ETDRK4:
         def explicit(vh: np.ndarray, n: np.ndarray | None, r: Any) -> np.ndarray:
             if n is None:
                 self.info["nonlinear_evaluations"] += 1
-                n = p.nonlinear(fft.ifftn(vh, axes=p.axes))
+                n = p.nonlinear_spectral(vh)
             return n if r is None else n + r * vh
 
+        flat = _flat
         fu = explicit(uh, nu, r0)
-        ah = e2 * uh + q * fu
+        eu, ah, bh = np.empty_like(uh), np.empty_like(uh), np.empty_like(uh)
+        _stage_a_kernel(flat(e2), flat(uh), flat(q), flat(fu), flat(eu), flat(ah))
         fa = explicit(ah, None, rh)
-        bh = e2 * uh + q * fa
+        _axpy_kernel(flat(eu), flat(q), flat(fa), flat(bh))
         fb = explicit(bh, None, rh)
-        ch = e2 * ah + q * (2 * fb - fu)
+        ch = eu  # E2·Û is no longer needed: reuse its memory
+        _stage_c_kernel(flat(e2), flat(ah), flat(q), flat(fb), flat(fu), flat(ch))
         fc = explicit(ch, None, r1)
-        return e * uh + b1 * fu + b2 * (fa + fb) + b4 * fc
+        out = ah
+        _combine_kernel(flat(e), flat(uh), flat(b1), flat(fu), flat(b2), flat(fa), flat(fb),
+                        flat(b4), flat(fc), flat(out))
+        return out
 
     # drivers --------------------------------------------------------------------------------
     def advance(self, u: np.ndarray, t: float, t_end: float, dt: float) -> tuple[np.ndarray,
@@ -287,7 +428,7 @@ class ETDRK4:
             (A at t_end, t_end, the step size to try next).
         """
         p = self.problem
-        uh = fft.fftn(u, axes=p.axes)
+        uh = _fftn(u, p.axes)
         self.info["nonlinear_evaluations"] += 1
         nu = p.nonlinear(u)
         if not self.control.adaptive:
@@ -310,16 +451,16 @@ class ETDRK4:
             h = remaining if remaining <= 1.01 * h_opt else h_opt
             full = self.step(uh, nu, t, h)
             half = self.step(uh, nu, t, 0.5 * h)
-            mid = fft.ifftn(half, axes=p.axes)
             self.info["nonlinear_evaluations"] += 1
-            half = self.step(half, p.nonlinear(mid), t + 0.5 * h, 0.5 * h)
-            u_new = fft.ifftn(half, axes=p.axes)
+            half = self.step(half, p.nonlinear_spectral(half), t + 0.5 * h, 0.5 * h)
+            u_new = _ifftn(half, p.axes)
+            np.subtract(half, full, out=full)
+            delta = max_abs(_ifftn(full, p.axes, overwrite=True)) / 15.0
+            amplitude = max_abs(u_new)
             with np.errstate(all="ignore"):
-                delta = np.abs(fft.ifftn(half - full, axes=p.axes)).max() / 15.0
-                scale = max(1.0, np.abs(u_new).max())
-            error = delta / (control.tolerance * scale)
+                error = delta / (control.tolerance * max(1.0, amplitude))
             if np.isfinite(error) and error <= 1.0:
-                u, uh, nu = self._accept(u, half, t, t + h, h, "adaptive", u_new)
+                u, uh, nu = self._accept(u, half, t, t + h, h, "adaptive", u_new, amplitude)
                 t = t_end if h == remaining else t + h
                 factor = 4.0 if error < 1e-6 else min(4.0, 0.9 * error**-0.2)
             else:
@@ -330,15 +471,25 @@ class ETDRK4:
                                     control.dt_max))
             if h_opt < control.dt_min * max(1.0, abs(t)):
                 self._blow_up(f"the step size collapsed to {h_opt:.3g} at t = {t:.6g}", t, u)
+            if (t < t_end and
+                    self.info["steps"] + self.info["steps_rejected"] >= control.max_steps):
+                self._blow_up(
+                    f"max_steps = {control.max_steps} steps done by t = {t:.6g} with step "
+                    f"size {h_opt:.3g} (max|A| = {max_abs(u):.3g}); about "
+                    f"{(t_end - t) / h_opt:.3g} more needed to reach {t_end:.6g}: the "
+                    "dynamics is too fast for the span (raise max_steps or the tolerance)",
+                    t, u)
         return u, t, h_opt
 
     def _accept(self, u: np.ndarray, uh_new: np.ndarray, t: float, t_new: float, h: float,
-                mode: str, u_new: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
+                mode: str, u_new: np.ndarray | None = None,
+                amplitude: float | None = None) -> tuple[np.ndarray, ...]:
         """Accept a step: check amplitude and finiteness, return (A, Â, N̂) at t_new."""
         p = self.problem
         if u_new is None:
-            u_new = fft.ifftn(uh_new, axes=p.axes)
-        amplitude = np.abs(u_new).max()
+            u_new = _ifftn(uh_new, p.axes)
+        if amplitude is None:
+            amplitude = max_abs(u_new)
         if not np.isfinite(amplitude):
             self._blow_up(f"non-finite values after a {mode} step h = {h:.3g} at "
                           f"t = {t:.6g}", t, u)
@@ -353,9 +504,31 @@ class ETDRK4:
         return u_new, uh_new, p.nonlinear(u_new)
 
     def _blow_up(self, what: str, t: float, u: np.ndarray) -> None:
-        """Raise BlowUpError with the cause named."""
-        cause = self.describe_cause()
+        """Raise BlowUpError with the cause named (ill-posed d1, d2 first, if met)."""
+        cause = self._illposed_cause(t) or self.describe_cause()
         raise BlowUpError(f"blow-up: {what}; cause: {cause}", t=t, state=u.copy(), cause=cause)
+
+
+def _illposed_cause_text(problem: SpectralProblem, t: float) -> str | None:
+    """Name an ill-posed stretch or pole of d1, d2 near t (None if there is none)."""
+    if not problem.has_hybrid_terms:
+        return None
+    span = max(1e-3, 1e-3 * abs(t))
+    times = np.linspace(t - span, t + span, 41)
+    d1v, d2v = evaluate(problem.d1, times), evaluate(problem.d2, times)
+    result = intervals_of(times, bad_points(problem.d, d1v, d2v))
+    if result.ok:
+        return None
+    return (f"ill-posed d1, d2 near τ = {t:.6g} ({result.describe()}), integrated with "
+            "allow_illposed=True")
+
+
+def _flat(x: np.ndarray) -> np.ndarray:
+    """A flat view of a C-contiguous array (never a copy: the kernels write into it)."""
+    if not x.flags.c_contiguous:
+        msg = "internal error: ETDRK4 kernels need C-contiguous arrays"
+        raise ValueError(msg)
+    return x.reshape(-1)
 
 
 def _round_step(h: float) -> float:

@@ -5,12 +5,16 @@ small |z|, so for |z| < 1 we sum the Taylor series φ3(z) = Σ_j z^j/(j+3)! and 
 recurrence backwards, φ_k = 1/k! + z φ_{k+1}, which is stable there. For |z| ≥ 1 the forward
 recurrence loses at most a few digits. Both branches are valid for complex z (no half-circle
 contour with a real part taken, which is wrong for a complex linear part).
+
+The element-wise work is one compiled pass (:func:`phi_scalar`, numba, cached on disk), which
+the ETDRK4 weights reuse (:func:`tdgl.etdrk4` fuses them with the weight combinations).
 """
 
 from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 _SMALL = 1.0
@@ -18,6 +22,27 @@ _SMALL = 1.0
 _TERMS = 18
 """Taylor terms of φ3: the remainder is below |z|^18/21! < 1e-19 for |z| < 1."""
 _PHI3_COEFFICIENTS = np.array([1.0 / math.factorial(j + 3) for j in range(_TERMS)])
+
+
+@numba.njit(cache=True, nogil=True)
+def phi_scalar(z):  # pragma: no cover - compiled
+    """(φ0, φ1, φ2, φ3) of one complex number: Taylor + backward recurrence for |z| < 1."""
+    phi0 = np.exp(z)
+    if abs(z) < _SMALL:
+        p3 = 0j
+        for j in range(_TERMS - 1, -1, -1):
+            p3 = p3 * z + _PHI3_COEFFICIENTS[j]
+        p2 = 0.5 + z * p3
+        return phi0, 1.0 + z * p2, p2, p3
+    phi1 = (phi0 - 1.0) / z
+    phi2 = (phi1 - 1.0) / z
+    return phi0, phi1, phi2, (phi2 - 0.5) / z
+
+
+@numba.njit(cache=True, nogil=True)
+def _phi_kernel(z, phi0, phi1, phi2, phi3):  # pragma: no cover - compiled
+    for i in range(z.size):
+        phi0[i], phi1[i], phi2[i], phi3[i] = phi_scalar(z[i])
 
 
 def phi_functions(z: np.ndarray | complex) -> tuple[np.ndarray, np.ndarray, np.ndarray,
@@ -30,21 +55,7 @@ def phi_functions(z: np.ndarray | complex) -> tuple[np.ndarray, np.ndarray, np.n
     Returns:
         The four arrays (φ0, φ1, φ2, φ3), complex, of the shape of ``z``.
     """
-    z = np.asarray(z, dtype=complex)
-    small = np.abs(z) < _SMALL
-    with np.errstate(over="ignore", invalid="ignore"):
-        phi0 = np.exp(z)
-        zl = np.where(small, 1.0, z)
-        phi1 = (phi0 - 1.0) / zl
-        phi2 = (phi1 - 1.0) / zl
-        phi3 = (phi2 - 0.5) / zl
-    if np.any(small):
-        zs = z[small]
-        p3 = np.zeros_like(zs)
-        for c in _PHI3_COEFFICIENTS[::-1]:
-            p3 = p3 * zs + c
-        p2 = 0.5 + zs * p3
-        phi3[small] = p3
-        phi2[small] = p2
-        phi1[small] = 1.0 + zs * p2
-    return phi0, phi1, phi2, phi3
+    z = np.ascontiguousarray(z, dtype=complex)
+    out = [np.empty_like(z) for _ in range(4)]
+    _phi_kernel(z.reshape(-1), *(o.reshape(-1) for o in out))
+    return out[0], out[1], out[2], out[3]

@@ -38,7 +38,7 @@ class ETDRK4Solver(SolverBase):
                  amplitude_bound: float = 1e6, dt_min: float = 1e-12,
                  dt_max: float = math.inf, hybrid_tol: float | None = None,
                  hybrid_cutoff: float | None = None, allow_illposed: bool = False,
-                 t_span: Any = None):
+                 max_steps: int = 1_000_000, t_span: Any = None):
         """
         Args:
             pde: the TDGL equation.
@@ -54,6 +54,8 @@ class ETDRK4Solver(SolverBase):
                 :func:`tdgl.etdrk4.hybrid_drop_time`.
             hybrid_cutoff: drop the ξ-terms from this time on instead (``inf``: never).
             allow_illposed: warn instead of raising :class:`~tdgl.IllPosedError`.
+            max_steps: the most steps of one run; more raise :class:`~tdgl.BlowUpError`
+                (a run whose step size is far too small for its span ends, not hangs).
             t_span: the span of the run (passed automatically by ``eq.solve``); without
                 it, the well-posedness check is done per segment and the automatic drop
                 rule is off.
@@ -63,14 +65,16 @@ class ETDRK4Solver(SolverBase):
             if not hasattr(pde, attribute):
                 msg = f"pde must be a TDGL equation (LayeringTDGL, HybridTDGL), got {pde!r}"
                 raise TypeError(msg)
-        for name, value in (("tolerance", tolerance), ("amplitude_bound", amplitude_bound)):
+        for name, value in (("tolerance", tolerance), ("amplitude_bound", amplitude_bound),
+                            ("max_steps", max_steps)):
             if not (isinstance(value, int | float) and value > 0):
                 msg = f"{name} must be a positive number, got {value!r}"
                 raise ValueError(msg)
         self.adaptive = adaptive
         self.symbols = operators.check_symbol_kind(symbols)
         self.control = StepControl(tolerance=tolerance, amplitude_bound=amplitude_bound,
-                                   dt_min=dt_min, dt_max=dt_max, allow_illposed=allow_illposed)
+                                   dt_min=dt_min, dt_max=dt_max, allow_illposed=allow_illposed,
+                                   max_steps=int(max_steps))
         self.hybrid_tol = 0.1 * tolerance if hybrid_tol is None else hybrid_tol
         self.hybrid_cutoff = hybrid_cutoff
         self.t_span = _span(t_span) if t_span is not None else None

@@ -1,9 +1,18 @@
 """Shared fixtures: the paper's parameter point and the hydrodynamic-limit family."""
 
+import os
+
 import numpy as np
 import pytest
+from hypothesis import settings
 
 from coefficients import GranularShear
+
+# CI draws the same examples every run (a failure there is reproducible); locally hypothesis
+# explores new ones.
+settings.register_profile("ci", derandomize=True, deadline=None)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 
 @pytest.fixture(scope="session")

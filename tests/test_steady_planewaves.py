@@ -96,7 +96,10 @@ def test_complex_phase_diffusion_is_the_long_wave_limit(sr, si, br, bi, gr, gi, 
     assume(np.isfinite(waves.amplitude2[0]))
     c = waves.growth_slope[0]
     assume(c.real < -1e-2)
-    q = 1e-4 * np.sqrt(-c.real / dr)
+    # Q balances truncation (the next term of -Re λ/Q² is relatively ~|D|Q²/|c_r|) against
+    # round-off in the 2×2 eigenvalues (~eps·|c|/(|D|Q²)): both ~ sqrt(eps·|c|/|c_r|)
+    scale = max(dr, abs(waves.phase_diffusion[0]))
+    q = (np.finfo(float).eps * abs(c) * abs(c.real)) ** 0.25 / np.sqrt(scale)
     lam = bloch_eigenvalues(q, k, *coefficients)[0]
     assert -lam.real / q**2 == pytest.approx(waves.phase_diffusion[0], rel=1e-4, abs=1e-6)
     # the plane wave solves the equation in the co-rotating frame
