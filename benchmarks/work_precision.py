@@ -124,7 +124,11 @@ def granular_t_safe(eq, state, t_end: float) -> float:
 
 
 def make_scenes(quick: bool) -> dict[str, Scene]:
-    eq_a = tdgl.LayeringTDGL(1.0 + 0.5j, 1.0 + 0.3j, 1.0 + 0.1j, gamma=-1.0 + 0.1j, eps=1.0)
+    # real saturating coefficients: relaxational dynamics (fronts, coarsening), so that the
+    # final state is well conditioned; a complex (Benjamin-Feir unstable) choice is chaotic
+    # over 200 growth times and no reference reaches 1e-6 (first full run: all solvers and the
+    # reference's own bound stalled at ~1.5e-5)
+    eq_a = tdgl.LayeringTDGL(1.0, 1.0, 1.0, gamma=-1.0, eps=1.0)
     eq_b, _ = granular_eq()
 
     def const(v):
@@ -133,7 +137,7 @@ def make_scenes(quick: bool) -> dict[str, Scene]:
     eq_c = tdgl.HybridTDGL(1.0 + 0.3j, 1.0, 1.0, gamma=-1.0, eps=1.0, d1=const(0.8),
                            d2=const(0.3))
     scenes = {
-        "a": Scene("a", "1D layering, cubic-quintic, generic complex coefficients",
+        "a": Scene("a", "1D layering, cubic-quintic, generic saturating real coefficients",
                    eq_a, (100.0,), 256 if quick else 512, (0.0, 50.0 if quick else 200.0),
                    lambda g: smooth_noise(g, 0.05, 24, 1),
                    (128, 256) if quick else (128, 256, 512, 1024), 512 if quick else 2048),
@@ -359,6 +363,8 @@ def bench_scene(scene: Scene, quick: bool, log) -> dict[str, Any]:
 
     # references -------------------------------------------------------------------------------
     ref_steps = 400 if quick else 1600
+    if len(scene.length) == 1:  # 1D steps are cheap: 16x more (the Lawson reference's
+        ref_steps *= 16         # stiff-mode error needs it; 1600 steps left 4e-5 on (a))
     ref1, bound1, tref1 = reference(scene.eq, state, scene.t_range, ref_steps, "stencil")
     log(f"[{scene.key}] stencil reference: bound {bound1:.1e} ({tref1:.1f}s)")
     ref_state = scene.state(scene.ref_n)
@@ -614,7 +620,7 @@ def machine() -> str:
     return (f"{platform.machine()}, {os.cpu_count()} cores (nproc), "
             f"{platform.processor() or 'cpu n/a'}, Linux {platform.release()}, "
             f"python {platform.python_version()}, numpy {np.__version__}, "
-            f"py-pde {pde.__version__}; SHARED with two other jobs while running")
+            f"py-pde {pde.__version__}; a shared machine: compare only ratios from one run")
 
 
 def plot(results: dict[str, Any], path: Path) -> None:
