@@ -236,6 +236,7 @@ def _segment(problem: Problem, storage: pde.FileStorage, state: pde.ScalarField,
     try:
         state, info = solve(problem.eq, state, (t, t_next), ret_info=True, **problem.options)
     except BlowUpError as err:
+        err = _locate_bound(problem, state, t, err)
         state, t_next = err.state, float(err.t)
         bound, reason = problem.bound
         amplitude = float(np.abs(state.data).max())
@@ -256,6 +257,25 @@ def _segment(problem: Problem, storage: pde.FileStorage, state: pde.ScalarField,
     with deferred_sigint():
         storage.append(state, t_next)
     return state, t_next
+
+
+def _locate_bound(problem: Problem, state: pde.ScalarField, t: float,
+                  err: BlowUpError) -> BlowUpError:
+    """Where the amplitude bound stopped the run: again from t with steps ≤ (τ_stop − t)/100.
+
+    The adaptive step that crossed the bound may be long (the granular growth is slow), so
+    its end overshoots the bound; repeating the segment with a capped step puts the reported
+    breakdown within about 1% of the crossing time. Other blow-ups are returned unchanged.
+    """
+    bound = problem.bound[0]
+    if not float(np.abs(err.state.data).max()) > bound or not err.t > t:
+        return err
+    options = {**problem.options, "dt_max": (float(err.t) - t) / 100.0}
+    try:
+        solve(problem.eq, state, (t, float(err.t)), **options)
+    except BlowUpError as closer:
+        return closer
+    return err
 
 
 def _breakdown(problem: Problem, data: np.ndarray, tau: float) -> dict[str, float]:

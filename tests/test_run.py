@@ -62,7 +62,11 @@ def segmented_reference(problem):
         try:
             state = tdgl.solve(problem.eq, state, (t, t_next), **problem.options)
         except tdgl.BlowUpError as err:
-            return np.asarray(err.state.data)
+            # the runner repeats the stopping segment with steps ≤ (τ_stop − t)/100
+            options = {**problem.options, "dt_max": (err.t - t) / 100.0}
+            with pytest.raises(tdgl.BlowUpError) as closer:
+                tdgl.solve(problem.eq, state, (t, err.t), **options)
+            return np.asarray(closer.value.state.data)
         t = t_next
     return state.data
 
@@ -81,7 +85,7 @@ def test_breakdown_is_reported_and_stored(tmp_path):
     times, data = read(tmp_path / run.FILENAME)
     b = result.breakdown
     assert b["tau"] == times[-1] and b["max_amplitude"] == pytest.approx(np.abs(data[-1]).max())
-    assert b["max_amplitude"] >= result.problem.bound[0]
+    assert result.problem.bound[0] <= b["max_amplitude"] <= 1.05 * result.problem.bound[0]
     assert max(v for k, v in b.items() if k not in ("tau", "max_amplitude")) >= 0.1
     np.testing.assert_array_equal(data[-1], segmented_reference(result.problem))
     assert "breakdown of the weakly nonlinear expansion: τ =" in run.summary(result)
