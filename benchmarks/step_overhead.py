@@ -9,7 +9,9 @@ Per scene of :mod:`work_precision` (full size: (c) and (b) at 256², (a) at 2048
   the rounds);
 * the run's time split by what it calls: φ-weights (``_weights``), trial steps, the rest
   (set-up and the driver), in FFT-equivalents per step;
-* the element-wise work of one trial step (its kernels, each timed alone, min of repeats).
+* the element-wise work of one trial step (its kernels, each timed alone, min of repeats), with
+  the φ-weights as the run has them: one row shared by every row of the spectrum where the
+  operator has no ξ-terms, else full.
 
 Ratios of one run are side by side; absolute times on a shared machine are not.
 """
@@ -23,7 +25,6 @@ from collections import defaultdict
 import numpy as np
 
 from tdgl.core import etdrk4, kernels
-from tdgl.core.kernels import flat
 
 from . import work_precision as wp
 from .report import machine
@@ -81,26 +82,34 @@ def fft_seconds(data: np.ndarray, count: int, real: bool) -> float:
     return time.perf_counter() - start
 
 
-def kernel_times(n: int, dim: int) -> dict[str, float]:
-    """Each element-wise pass of a trial step alone, on arrays of the scene's size (complex)."""
-    shape = (n,) * dim
+def kernel_times(shape: tuple[int, ...], shared: bool) -> dict[str, float]:
+    """Each element-wise pass of a trial step alone, on arrays of the scene's size (complex);
+    ``shared``: the φ-weights are one row read by every row (an operator without ξ-terms)."""
     rng = np.random.default_rng(0)
-    a = [
-        flat(np.ascontiguousarray(rng.standard_normal(shape) + 1j * rng.standard_normal(shape)))
-        for _ in range(14)
-    ]
+
+    def array(rows: int) -> np.ndarray:
+        x = rng.standard_normal((rows, shape[-1])) + 1j * rng.standard_normal((rows, shape[-1]))
+        return np.ascontiguousarray(x)
+
+    rows = int(np.prod(shape[:-1]))
+    a = [array(rows) for _ in range(14)]
+    w = [array(1 if shared else rows) for _ in range(4)]  # E or E2, Q or b1, b2, b4
     b, q = 1.0 + 0j, -1.0 + 0j
     return {
-        "stage a": best(lambda: kernels.stage_a_kernel(*a[:6])),
-        "stage b": best(lambda: kernels.stage_b_kernel(*a[:5])),
-        "stage c": best(lambda: kernels.stage_c_kernel(*a[:5])),
-        "3 × N in place": 3 * best(lambda: kernels.nonlinear_kernel(a[6], b, q, True)),
+        "stage a": best(lambda: kernels.stage_a_kernel(w[0], a[0], w[1], *a[1:4])),
+        "stage b": best(lambda: kernels.stage_b_kernel(w[0], a[0], w[1], *a[1:3])),
+        "stage c": best(lambda: kernels.stage_c_kernel(a[0], w[1], *a[1:4])),
+        "3 × N in place": 3 * best(lambda: kernels.nonlinear(a[6], b, q)),
         "update + estimate part": best(
-            lambda: kernels.combine_estimate_kernel(*a[:10], 0.5, 0.5, a[10])
+            lambda: kernels.combine_estimate_kernel(
+                w[0], a[0], w[1], a[1], w[2], a[2], a[3], w[3], a[4], a[5], 0.5, 0.5, a[10]
+            )
         ),
         "copy of Â(t+h)": best(lambda: np.copyto(a[11], a[0])),
-        "N and max|A(t+h)|": best(lambda: kernels.nonlinear_max_kernel(a[0], b, q, True, a[12])),
-        "estimate final": best(lambda: kernels.estimate_final_kernel(a[0], a[1], 0.75, *a[2:4])),
+        "N and max|A(t+h)|": best(lambda: kernels.nonlinear_and_max(a[0], b, q, a[12])),
+        "estimate final": best(
+            lambda: kernels.estimate_final_kernel(w[3], w[2], 0.75, a[2], a[3])
+        ),
         "max|δ|": best(lambda: kernels.max_abs(a[13])),
     }
 
@@ -146,7 +155,8 @@ def main() -> None:
             f"{trial:.2f} + φ-weights {weights:.2f} + set-up and driver "
             f"{per_step - trial - weights:.2f}"
         )
-        times = kernel_times(state.data.shape[0], state.data.ndim)
+        shared = info["trial_steps_with_xi_terms"] == 0 and not info.get("constant_hybrid_terms")
+        times = kernel_times(state.data.shape, shared or state.data.ndim == 1)
         total = sum(times.values())
         print(
             f"  element-wise passes of one trial step, each alone: {1e3 * total:.3f} ms = "

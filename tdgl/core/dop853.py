@@ -38,7 +38,7 @@ from scipy.integrate import DOP853
 
 from .errors import BlowUpError
 from .etdrk4 import StepControl, check_amplitude
-from .kernels import flat, max_abs, nonlinear_max_kernel
+from .kernels import max_abs, nonlinear_and_max
 from .spectral import SpectralProblem
 from .wellposedness import evaluate
 
@@ -120,9 +120,7 @@ class DOP853Stepper:
         vh = y.reshape(self.spectral_shape)
         v = p.backward(vh)
         n = np.empty_like(v)
-        self._amplitude = float(
-            nonlinear_max_kernel(flat(v), p.beta, p.quintic, p.quintic != 0, flat(n))
-        )
+        self._amplitude = nonlinear_and_max(v, p.beta, p.quintic, n)
         self.info["nonlinear_evaluations"] += 1
         out = p.forward(n, overwrite=True)
         linear = p.linear0

@@ -116,6 +116,7 @@ from .kernels import (
     flat,
     max_abs,
     remainder_kernel,
+    rows,
     stage_a_kernel,
     stage_b_kernel,
     stage_c_kernel,
@@ -236,6 +237,10 @@ class ETDRK4:
         self.describe_cause = describe_cause
         self.t_first = math.inf
         self._cache: OrderedDict[tuple[float, complex, complex], Weights] = OrderedDict()
+        linear0 = rows(problem.linear0)
+        self._linear0_row = linear0[:1] if np.all(linear0 == linear0[:1]) else None
+        """L0 when its rows are all equal (no ξ-terms in it): the weights without ξ-terms are
+        then one row, read by every row of the spectrum"""
         self._history: tuple[float, np.ndarray] | None = None
         """(t, F̂) at the start of the last accepted step (the quadrature term of the estimate)"""
         self._work: list[np.ndarray] = []
@@ -260,7 +265,9 @@ class ETDRK4:
 
     # coefficients ---------------------------------------------------------------------------
     def _weights(self, h: float, mean1: complex = 0j, mean2: complex = 0j) -> Weights:
-        """E, E2, Q, b1, b2, b4 of z = hL̄ with L̄ = L0 + mean1 s_ξξ + mean2 s_ξζ (cached)."""
+        """E, E2, Q, b1, b2, b4 of z = hL̄ with L̄ = L0 + mean1 s_ξξ + mean2 s_ξζ (cached), as
+        2D arrays (rows, last axis): one row shared by every row of the spectrum when L̄ is the
+        same in each (no ξ-terms), else one per row."""
         key = (h, mean1, mean2)
         weights = self._cache.get(key)
         if weights is not None:
@@ -268,13 +275,19 @@ class ETDRK4:
             self._cache.move_to_end(key)
             return weights
         p = self.problem
-        z = p.linear0 if mean1 == 0 and mean2 == 0 else p.linear0 + mean1 * p.s_xx + mean2 * p.s_xz
-        z = np.ascontiguousarray(h * z, dtype=complex)
+        if mean1 == 0 and mean2 == 0:
+            z = self._linear0_row if self._linear0_row is not None else p.linear0
+        else:
+            z = p.linear0 + mean1 * p.s_xx + mean2 * p.s_xz
+        z = rows(np.ascontiguousarray(h * z, dtype=complex))
+        weights = None
         if len(self._cache) >= _CACHE_SIZE:  # the least recently used entry's arrays are reused
             _, weights = self._cache.popitem(last=False)
-        else:
+            if weights[0].shape != z.shape:
+                weights = None
+        if weights is None:
             weights = tuple(np.empty_like(z) for _ in range(6))  # type: ignore[assignment]
-        weights_kernel(z.reshape(-1, z.shape[-1]), p.shape[-1], h, *(flat(w) for w in weights))
+        weights_kernel(z, p.shape[-1], h, *(flat(w) for w in weights))
         self.info["phi_evaluations"] += 1
         self._cache[key] = weights
         return weights
@@ -347,11 +360,11 @@ class ETDRK4:
             work[:] = [np.empty_like(uh) for _ in range(3)]
         ah, bh, ch = work
         e2a = self._take(uh)  # E2·â's memory becomes Â(t + h), which the step returns
-        stage_a_kernel(flat(e2), flat(uh), flat(q), flat(fu), flat(ah), flat(e2a))
+        stage_a_kernel(e2, rows(uh), q, rows(fu), rows(ah), rows(e2a))
         fa = F(ah, rh, overwrite=True)  # â is no longer needed: F(â) is formed in its memory
-        stage_b_kernel(flat(e2), flat(uh), flat(q), flat(fa), flat(bh))  # b̂ = E2 Â + Q F(â)
+        stage_b_kernel(e2, rows(uh), q, rows(fa), rows(bh))  # b̂ = E2 Â + Q F(â)
         fb = F(bh, rh, overwrite=True)  # b̂ is no longer needed: F(b̂) is formed in its memory
-        stage_c_kernel(flat(e2a), flat(q), flat(fb), flat(fu), flat(ch))  # ĉ
+        stage_c_kernel(rows(e2a), q, rows(fb), rows(fu), rows(ch))  # ĉ
         fc = F(ch, r1, overwrite=True)
         out = e2a  # E2·â is no longer needed: the update reuses its memory
         if history is not None and r1 is None and history[0] < t:
@@ -363,14 +376,11 @@ class ETDRK4:
                 (1.0 + 2.0 * r) / (4.0 * (1.0 + r)),
             )
             combine_estimate_kernel(
-                flat(e), flat(uh), flat(b1), flat(fu), flat(b2), flat(fa), flat(fb), flat(b4),
-                flat(fc), flat(history[1]), 2.0 * l0, 2.0 * l1, flat(out),
+                e, rows(uh), b1, rows(fu), b2, rows(fa), rows(fb), b4, rows(fc),
+                rows(history[1]), 2.0 * l0, 2.0 * l1, rows(out),
             )  # fmt: skip
             return Stages(out, fc, b4, r1, b2, 2.0 * l2)
-        combine_kernel(
-            flat(e), flat(uh), flat(b1), flat(fu), flat(b2), flat(fa), flat(fb), flat(b4),
-            flat(fc), flat(out),
-        )  # fmt: skip
+        combine_kernel(e, rows(uh), b1, rows(fu), b2, rows(fa), rows(fb), b4, rows(fc), rows(out))
         return Stages(out, fc, b4, r1, b2, None)
 
     def trial(self, uh: np.ndarray, nu: np.ndarray, t: float, h: float) -> Trial:
@@ -391,11 +401,9 @@ class ETDRK4:
             self._add_remainder(f_new, stages.uh, stages.remainder)
         delta = stages.fc  # F(ĉ) is no longer needed: δ reuses its memory
         if stages.c2 is not None:  # δ and the quadrature term: add their F(Â(t + h)) part
-            estimate_final_kernel(
-                flat(stages.b4), flat(stages.b2), stages.c2, flat(f_new), flat(delta)
-            )
+            estimate_final_kernel(stages.b4, stages.b2, stages.c2, rows(f_new), rows(delta))
         else:
-            estimate_kernel(flat(stages.b4), flat(f_new), flat(delta))
+            estimate_kernel(stages.b4, rows(f_new), rows(delta))
         error = max_abs(p.backward(delta, overwrite=True))
         return Trial(stages.uh, u_new, n_new, error, amplitude)
 

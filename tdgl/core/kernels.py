@@ -18,7 +18,7 @@ import math
 import numba
 import numpy as np
 
-from .phi_functions import is_small, phi3_taylor_many, phi_large
+from .phi_functions import is_small, phi3_taylor_many, phi_recurrence
 
 
 @numba.njit(cache=True, nogil=True)
@@ -38,62 +38,129 @@ def _abs2(a):  # pragma: no cover - compiled
 
 @numba.njit(cache=True, nogil=True)
 def nonlinear_kernel(u, beta, quintic, has_quintic):  # pragma: no cover - compiled
-    """u = βu|u|² (+ εγ u|u|⁴) in place, for a flat complex array."""
+    """u = βu|u|² (+ εγ u|u|⁴) in place, for a flat real array (real β, εγ)."""
     for i in range(u.size):
         a = u[i]
-        u[i] = _nonlinear(a, _abs2(a), beta, quintic, has_quintic)
+        u[i] = _nonlinear(a, a * a, beta, quintic, has_quintic)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _nonlinear_pair(x, y, br, bi, qr, qi, has_quintic):  # pragma: no cover - compiled
+    """βa|a|² (+ εγ a|a|⁴) of a = x + iy, in real arithmetic: the same operations as the
+    complex ones, which LLVM does not vectorize on numba's complex values."""
+    a2 = x * x + y * y
+    cr, ci = br * a2, bi * a2
+    if has_quintic:
+        cr += qr * a2 * a2
+        ci += qi * a2 * a2
+    return cr * x - ci * y, cr * y + ci * x
 
 
 @numba.njit(cache=True, nogil=True)
-def nonlinear_max_kernel(u, beta, quintic, has_quintic, out):  # pragma: no cover - compiled
-    """out = βu|u|² (+ εγ u|u|⁴) and max|u| returned (NaN if any entry is NaN).
+def nonlinear_pairs_kernel(v, br, bi, qr, qi, has_quintic):  # pragma: no cover - compiled
+    """v = βv|v|² (+ εγ v|v|⁴) in place, v a complex array as interleaved floats (re, im)."""
+    for k in range(v.size // 2):
+        v[2 * k], v[2 * k + 1] = _nonlinear_pair(
+            v[2 * k], v[2 * k + 1], br, bi, qr, qi, has_quintic
+        )
 
-    Two loops, the second over u while it is in cache: LLVM vectorizes neither when they are
-    fused (256²: 0.19 ms fused, 0.115 ms as two loops)."""
-    for i in range(u.size):
-        a = u[i]
-        out[i] = _nonlinear(a, _abs2(a), beta, quintic, has_quintic)
-    return max_abs_kernel(u)
+
+@numba.njit(cache=True, nogil=True)
+def nonlinear_pairs_out_kernel(v, out, br, bi, qr, qi, has_quintic):  # pragma: no cover
+    """out = βv|v|² (+ εγ v|v|⁴), both interleaved floats; :func:`nonlinear_pairs_kernel`
+    into another array (the input kept)."""
+    for k in range(v.size // 2):
+        out[2 * k], out[2 * k + 1] = _nonlinear_pair(
+            v[2 * k], v[2 * k + 1], br, bi, qr, qi, has_quintic
+        )
+
+
+def nonlinear(u: np.ndarray, beta: complex, quintic: complex, out: np.ndarray | None = None):
+    """βu|u|² (+ εγ u|u|⁴, skipped when εγ = 0) of a C-contiguous real or complex array, in
+    place (or into ``out``, an array like u); complex data in real arithmetic."""
+    has_quintic = quintic != 0
+    if u.dtype == np.complex128:
+        b, q = complex(beta), complex(quintic)
+        if out is None:
+            nonlinear_pairs_kernel(_pairs(u), b.real, b.imag, q.real, q.imag, has_quintic)
+        else:
+            nonlinear_pairs_out_kernel(
+                _pairs(u), _pairs(out), b.real, b.imag, q.real, q.imag, has_quintic
+            )
+        return
+    if out is not None:
+        np.copyto(out, u)
+        u = out
+    nonlinear_kernel(flat(u), beta, quintic, has_quintic)
+
+
+def nonlinear_and_max(u: np.ndarray, beta: complex, quintic: complex, out: np.ndarray) -> float:
+    """:func:`nonlinear` of u into ``out`` and max|u| (NaN if u has a NaN), the second pass
+    over u while it is in cache."""
+    nonlinear(u, beta, quintic, out)
+    return max_abs(u)
+
+
+def _pairs(x: np.ndarray) -> np.ndarray:
+    """A complex C-contiguous array as its flat interleaved floats (a view)."""
+    return flat(x).view(np.float64)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _row(w, r):  # pragma: no cover - compiled
+    """Row r of a weight array: its own row, or the one row shared by all (shape (1, cols))."""
+    return w[0] if w.shape[0] == 1 else w[r]
 
 
 @numba.njit(cache=True, nogil=True)
 def stage_a_kernel(e2, uh, q, fu, out, e2a):  # pragma: no cover - compiled
     """out = â = E2·Û + Q·F̂u (the first ETDRK4 stage) and e2a = E2·â (for the third; â
     itself is not needed again)."""
-    for i in range(uh.size):
-        a = e2[i] * uh[i] + q[i] * fu[i]
-        out[i] = a
-        e2a[i] = e2[i] * a
+    for r in range(uh.shape[0]):
+        e2r, qr, ur, fr, o, o2 = _row(e2, r), _row(q, r), uh[r], fu[r], out[r], e2a[r]
+        for c in range(ur.size):
+            a = e2r[c] * ur[c] + qr[c] * fr[c]
+            o[c] = a
+            o2[c] = e2r[c] * a
 
 
 @numba.njit(cache=True, nogil=True)
 def stage_b_kernel(e2, uh, q, fa, out):  # pragma: no cover - compiled
     """out = E2·Û + Q·F̂a (the second ETDRK4 stage; E2·Û formed again, which costs less
     memory traffic than storing it in the first)."""
-    for i in range(uh.size):
-        out[i] = e2[i] * uh[i] + q[i] * fa[i]
+    for r in range(uh.shape[0]):
+        e2r, qr, ur, fr, o = _row(e2, r), _row(q, r), uh[r], fa[r], out[r]
+        for c in range(ur.size):
+            o[c] = e2r[c] * ur[c] + qr[c] * fr[c]
 
 
 @numba.njit(cache=True, nogil=True)
 def stage_c_kernel(e2a, q, fb, fu, out):  # pragma: no cover - compiled
     """out = E2·â + Q·(2F̂b − F̂u) (the third ETDRK4 stage), E2·â given."""
-    for i in range(e2a.size):
-        out[i] = e2a[i] + q[i] * (2.0 * fb[i] - fu[i])
+    for r in range(e2a.shape[0]):
+        ar, qr, br, fr, o = e2a[r], _row(q, r), fb[r], fu[r], out[r]
+        for c in range(ar.size):
+            o[c] = ar[c] + qr[c] * (2.0 * br[c] - fr[c])
 
 
 @numba.njit(cache=True, nogil=True)
 def combine_kernel(e, uh, b1, fu, b2, fa, fb, b4, fc, out):  # pragma: no cover - compiled
     """out = E·Û + b1·F̂u + b2·(F̂a + F̂b) + b4·F̂c (the ETDRK4 update)."""
-    for i in range(uh.size):
-        out[i] = e[i] * uh[i] + b1[i] * fu[i] + b2[i] * (fa[i] + fb[i]) + b4[i] * fc[i]
+    for r in range(uh.shape[0]):
+        er, w1, w2, w4 = _row(e, r), _row(b1, r), _row(b2, r), _row(b4, r)
+        ur, f, ga, gb, gc, o = uh[r], fu[r], fa[r], fb[r], fc[r], out[r]
+        for c in range(ur.size):
+            o[c] = er[c] * ur[c] + w1[c] * f[c] + w2[c] * (ga[c] + gb[c]) + w4[c] * gc[c]
 
 
 @numba.njit(cache=True, nogil=True)
 def estimate_kernel(b4, f_new, fc):  # pragma: no cover - compiled
     """fc = b4·(F̂(u_{n+1}) − F̂c) in place: the embedded third-order solution minus the ETDRK4
     one."""
-    for i in range(fc.size):
-        fc[i] = b4[i] * (f_new[i] - fc[i])
+    for r in range(fc.shape[0]):
+        w4, f, g = _row(b4, r), f_new[r], fc[r]
+        for c in range(g.size):
+            g[c] = w4[c] * (f[c] - g[c])
 
 
 @numba.njit(cache=True, nogil=True)
@@ -103,20 +170,25 @@ def combine_estimate_kernel(
     """:func:`combine_kernel` (into ``out``), and into ``fc`` (in place) the part of the error
     estimate without F̂(u_{n+1}): −b4·F̂c + b2·(c0·F̂_{n−1} + c1·F̂_n − (F̂a + F̂b)), with c0,
     c1 = 2·l0, 2·l1 (the quadrature term's weight 4h(φ2 − 2φ3) is 2·b2)."""
-    for i in range(uh.size):
-        f = fu[i]
-        m = fa[i] + fb[i]
-        x = b4[i] * fc[i]
-        w = b2[i]
-        out[i] = e[i] * uh[i] + b1[i] * f + w * m + x
-        fc[i] = w * (c0 * f_prev[i] + c1 * f - m) - x
+    for r in range(uh.shape[0]):
+        er, w1, w2, w4 = _row(e, r), _row(b1, r), _row(b2, r), _row(b4, r)
+        ur, fur, ga, gb, gc, gp, o = uh[r], fu[r], fa[r], fb[r], fc[r], f_prev[r], out[r]
+        for c in range(ur.size):
+            f = fur[c]
+            m = ga[c] + gb[c]
+            x = w4[c] * gc[c]
+            w = w2[c]
+            o[c] = er[c] * ur[c] + w1[c] * f + w * m + x
+            gc[c] = w * (c0 * gp[c] + c1 * f - m) - x
 
 
 @numba.njit(cache=True, nogil=True)
 def estimate_final_kernel(b4, b2, c2, f_new, part):  # pragma: no cover - compiled
     """part += (b4 + c2·b2)·F̂(u_{n+1}): the estimate of :func:`combine_estimate_kernel`."""
-    for i in range(part.size):
-        part[i] += (b4[i] + c2 * b2[i]) * f_new[i]
+    for r in range(part.shape[0]):
+        w4, w2, f, g = _row(b4, r), _row(b2, r), f_new[r], part[r]
+        for c in range(g.size):
+            g[c] += (w4[c] + c2 * w2[c]) * f[c]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -163,18 +235,19 @@ def weights_kernel(z, full, h, e, e2, q, b1, b2, b4):  # pragma: no cover - comp
     (rows, columns) whose last axis holds the first columns of ``full`` wave numbers (all of
     them, or the half spectrum of real FFTs).
 
-    The numbers of :func:`~tdgl.core.phi_functions.phi_scalar` for z and z/2 (φ2, φ3 of z/2
-    not formed), with less work: a mode copies the weights of an earlier mode with the same z,
-    its mirror −k (the symbols are even, L̄(−k) = L̄(k): half the φ-work of a full spectrum)
-    or, when L̄ has no ξ-terms (the same in every row), its column in the first row; the
-    arguments of the Taylor branch are collected and summed together
+    The numbers of :func:`~tdgl.core.phi_functions.phi_scalar` for z/2 (φ2, φ3 not formed) and
+    for z, with E = E2² (one complex exponential per mode instead of two, within a few ulp of
+    e^z; the forward recurrence and the Taylor branch take φ0 as given), and with less work: a
+    mode copies the weights of an earlier mode with the same z, its mirror −k (the symbols are
+    even, L̄(−k) = L̄(k): half the φ-work of a full spectrum) or its column in the first row;
+    the arguments of the Taylor branch are collected and summed together
     (:func:`~tdgl.core.phi_functions.phi3_taylor_many`)."""
     rows, cols = z.shape
     zf = z.reshape(-1)
     n = zf.size
     source = np.full(n, -1)  # the earlier mode whose weights a mode copies
-    small, small_half = np.empty(n, np.int64), np.empty(n, np.int64)
-    ns = nh = 0
+    small, small_half, large = np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64)
+    ns = nh = nl = 0
     for r in range(rows):
         mr = (rows - r) % rows
         for c in range(cols):
@@ -188,12 +261,6 @@ def weights_kernel(z, full, h, e, e2, q, b1, b2, b4):  # pragma: no cover - comp
             if mc < cols and j < i and z[mr, mc] == zi:
                 source[i] = j
                 continue
-            if is_small(zi):
-                small[ns] = i
-                ns += 1
-            else:
-                p0, p1, p2, p3 = phi_large(zi)
-                _store_weights(i, h, p0, p1, p2, p3, e, b1, b2, b4)
             w = 0.5 * zi
             if is_small(w):
                 small_half[nh] = i
@@ -202,14 +269,12 @@ def weights_kernel(z, full, h, e, e2, q, b1, b2, b4):  # pragma: no cover - comp
                 h0 = np.exp(w)
                 e2[i] = h0
                 q[i] = 0.5 * h * ((h0 - 1.0) / w)
-    zr, zim = _small_arguments(zf, small, ns, 1.0)
-    pr, pim = phi3_taylor_many(zr, zim)
-    for k in range(ns):
-        i = small[k]
-        zi = zf[i]
-        p3 = complex(pr[k], pim[k])
-        p2 = 0.5 + zi * p3
-        _store_weights(i, h, np.exp(zi), 1.0 + zi * p2, p2, p3, e, b1, b2, b4)
+            if is_small(zi):
+                small[ns] = i
+                ns += 1
+            else:
+                large[nl] = i
+                nl += 1
     zr, zim = _small_arguments(zf, small_half, nh, 0.5)
     pr, pim = phi3_taylor_many(zr, zim)
     for k in range(nh):
@@ -217,6 +282,19 @@ def weights_kernel(z, full, h, e, e2, q, b1, b2, b4):  # pragma: no cover - comp
         w = 0.5 * zf[i]
         e2[i] = np.exp(w)
         q[i] = 0.5 * h * (1.0 + w * (0.5 + w * complex(pr[k], pim[k])))
+    for k in range(nl):
+        i = large[k]
+        p0 = e2[i] * e2[i]
+        p1, p2, p3 = phi_recurrence(zf[i], p0)
+        _store_weights(i, h, p0, p1, p2, p3, e, b1, b2, b4)
+    zr, zim = _small_arguments(zf, small, ns, 1.0)
+    pr, pim = phi3_taylor_many(zr, zim)
+    for k in range(ns):
+        i = small[k]
+        zi = zf[i]
+        p3 = complex(pr[k], pim[k])
+        p2 = 0.5 + zi * p3
+        _store_weights(i, h, e2[i] * e2[i], 1.0 + zi * p2, p2, p3, e, b1, b2, b4)
     for i in range(n):  # in order: a source is final when it is copied
         j = source[i]
         if j >= 0:
@@ -238,6 +316,11 @@ def remainder_kernel(n, vh, s_xx, s_xz, c1, c2):  # pragma: no cover - compiled
 def max_abs(x: np.ndarray) -> float:
     """max|x| of a complex array (one pass, NaN-propagating)."""
     return float(max_abs_kernel(x.reshape(-1)))
+
+
+def rows(x: np.ndarray) -> np.ndarray:
+    """A 2D view (rows, last axis) of a C-contiguous array (1D: one row; never a copy)."""
+    return flat(x).reshape(-1, x.shape[-1])
 
 
 def flat(x: np.ndarray) -> np.ndarray:

@@ -8,8 +8,8 @@ contour with a real part taken, which is wrong for a complex linear part).
 
 The element-wise work is one compiled pass (:func:`phi_scalar`, numba, cached on disk). The
 ETDRK4 weights (:mod:`tdgl.core.kernels`, fused with the weight combinations) use its branches
-apart: :func:`phi_large` per element, and :func:`phi3_taylor_many` for all the arguments of the
-Taylor branch at once, which vectorizes (the same operations, the same numbers).
+apart: :func:`phi_recurrence` per element from a given φ0, and :func:`phi3_taylor_many` for
+all the arguments of the Taylor branch at once, which vectorizes (the same operations).
 """
 
 from __future__ import annotations
@@ -65,12 +65,19 @@ def phi3_taylor_many(zr, zi):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
+def phi_recurrence(z, phi0):  # pragma: no cover - compiled
+    """(φ1, φ2, φ3) of one complex number by the forward recurrence from φ0 = e^z (|z| ≥ 1)."""
+    phi1 = (phi0 - 1.0) / z
+    phi2 = (phi1 - 1.0) / z
+    return phi1, phi2, (phi2 - 0.5) / z
+
+
+@numba.njit(cache=True, nogil=True)
 def phi_large(z):  # pragma: no cover - compiled
     """(φ0, φ1, φ2, φ3) of one complex number by the forward recurrence (|z| ≥ 1)."""
     phi0 = np.exp(z)
-    phi1 = (phi0 - 1.0) / z
-    phi2 = (phi1 - 1.0) / z
-    return phi0, phi1, phi2, (phi2 - 0.5) / z
+    phi1, phi2, phi3 = phi_recurrence(z, phi0)
+    return phi0, phi1, phi2, phi3
 
 
 @numba.njit(cache=True, nogil=True)

@@ -22,8 +22,7 @@ from typing import Any
 import numpy as np
 from scipy import fft
 
-from . import operators
-from .kernels import nonlinear_kernel, nonlinear_max_kernel
+from . import kernels, operators
 from .wellposedness import check_grid, evaluate
 
 FFT_WORKERS = 1
@@ -124,7 +123,7 @@ class SpectralProblem:
     def nonlinear(self, u: np.ndarray) -> np.ndarray:
         """N̂ = FFT(βA|A|² + εγA|A|⁴) of the physical field ``u`` (no quintic work if εγ = 0)."""
         n = np.array(u, dtype=self.dtype, order="C")
-        nonlinear_kernel(n.reshape(-1), self.beta, self.quintic, self.quintic != 0)
+        kernels.nonlinear(n, self.beta, self.quintic)
         return self.forward(n, overwrite=True)
 
     def nonlinear_and_max(
@@ -134,20 +133,15 @@ class SpectralProblem:
         same kernel (NaN if u has a NaN); ``out``: an array like u for N (complex FFTs then
         return N̂ in it)."""
         n = np.empty_like(u, dtype=self.dtype) if out is None else out
-        amplitude = nonlinear_max_kernel(
-            np.ascontiguousarray(u, dtype=self.dtype).reshape(-1),
-            self.beta,
-            self.quintic,
-            self.quintic != 0,
-            n.reshape(-1),
-        )
-        return self.forward(n, overwrite=True), float(amplitude)
+        u = np.ascontiguousarray(u, dtype=self.dtype)
+        amplitude = kernels.nonlinear_and_max(u, self.beta, self.quintic, n)
+        return self.forward(n, overwrite=True), amplitude
 
     def nonlinear_spectral(self, vh: np.ndarray, overwrite: bool = False) -> np.ndarray:
         """N̂ of the field whose Fourier coefficients are ``vh`` (two FFTs, one fused pass);
         ``overwrite``: ``vh`` may be destroyed (complex FFTs then work in its memory)."""
         v = self.backward(vh, overwrite)
-        nonlinear_kernel(v.reshape(-1), self.beta, self.quintic, self.quintic != 0)
+        kernels.nonlinear(v, self.beta, self.quintic)
         return self.forward(v, overwrite=True)
 
 
