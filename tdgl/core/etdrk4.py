@@ -28,10 +28,12 @@ O(h²) error. The measured order is tested (``tests/tdgl/core/test_etdrk4.py``).
 (the set dropped lends its arrays to the new one): while L is constant (no active ξ-terms, or
 constant d1, d2) they are computed once per step size while it stays among them; adaptive step
 sizes are rounded down to the grid 2^(j/8) so that the cache hits. Modes with the same hL̄
-share their weights: L̄ is even in the wave vector (so are all the symbols), so a full spectrum
-computes the φ-functions for one of each pair ±k, and an L̄ without ξ-terms (after the drop
-time, or no d1, d2) for one row of ξ-wave numbers; φ0, φ1 of hL̄/2 are formed without the φ2,
-φ3 that E2 and Q do not need.
+share their weights: an L̄ without ξ-terms (after the drop time, or no d1, d2) is the same in
+every row of the spectrum, and its weights are one row, computed once and read by every row
+of the stage kernels (the granular run at 256²: φ-weights 0.07 instead of 3.6 FFT-times per
+step); L̄ is even in the wave vector (so are all the symbols), so a full spectrum computes the
+φ-functions for one of each pair ±k; φ0, φ1 of hL̄/2 are formed without the φ2, φ3 that E2 and
+Q do not need, and E = E2² (one complex exponential per mode).
 
 *Error control* (embedded, no step doubling). The last line is the exponential quadrature
 of F through F(t), the mean (F(â) + F(b̂))/2 at t + h/2 and F(ĉ) at t + h. Replacing F(ĉ)

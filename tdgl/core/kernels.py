@@ -1,14 +1,20 @@
 """Fused element-wise kernels of the ETDRK4 stages (numba, cached on disk).
 
-Each kernel is one pass over memory on flat complex arrays; :mod:`tdgl.core.etdrk4` calls them
-on views of C-contiguous arrays. Compiled once per machine (a few seconds) and then loaded from
+Each kernel is one pass over memory; :mod:`tdgl.core.etdrk4` calls them on views of
+C-contiguous arrays: the stage kernels on 2D views (rows, last axis; a 1D problem is one row),
+with φ-weights of one row per row or one row shared by every row (an operator without ξ-terms
+is the same in each row: at 256² its weights are then 1/256 of the memory and stay in cache),
+the others on flat arrays. Compiled once per machine (a few seconds) and then loaded from
 numba's on-disk cache.
 
 At 256² the arrays (1 MB each) live in the last-level cache and a pass costs about what its
 memory traffic does, if the loop is vectorized: an output array that may alias an input makes
 LLVM fall back to scalar code (an in-place kernel therefore takes the array once, not as input
-and output), and a max-reduction carried in one variable is bound by the latency of its
-compare (the reductions keep four partial maxima).
+and output), a max-reduction carried in one variable is bound by the latency of its compare
+(the reductions keep four partial maxima), and arithmetic on numba's complex values is not
+vectorized where the same operations on interleaved floats are (N(A): 0.053 against 0.076 ms
+at 256², the same numbers). Measured here, 256², reading the weights of a stage from one
+shared row instead of a full array: the update 0.22 against 0.35 ms.
 """
 
 from __future__ import annotations
@@ -256,7 +262,7 @@ def weights_kernel(z, full, h, e, e2, q, b1, b2, b4):  # pragma: no cover - comp
             if r > 0 and z[0, c] == zi:
                 source[i] = c
                 continue
-            mc = (full - c) % full
+            mc = full - c if c > 0 else 0
             j = mr * cols + mc
             if mc < cols and j < i and z[mr, mc] == zi:
                 source[i] = j

@@ -76,6 +76,58 @@ def test_phi_functions_match_high_precision():
                 exact = (exact - 1 / mpmath.factorial(k)) / zm
 
 
+def exact_weights(z: complex, h: float) -> list[complex]:
+    """E, E2, Q, b1, b2, b4 of Cox–Matthews ETDRK4 at z = hL̄, in 50-digit arithmetic."""
+    with mpmath.workdps(50):
+        zm = mpmath.mpc(z)
+
+        def phi(k, x):
+            value = mpmath.exp(x)
+            for j in range(k):
+                value = (value - 1 / mpmath.factorial(j)) / x
+            return value
+
+        p1, p2, p3 = phi(1, zm), phi(2, zm), phi(3, zm)
+        return [
+            complex(v)
+            for v in (
+                phi(0, zm),
+                phi(0, zm / 2),
+                h / 2 * phi(1, zm / 2),
+                h * (p1 - 3 * p2 + 4 * p3),
+                h * (2 * p2 - 4 * p3),
+                h * (4 * p3 - p2),
+            )
+        ]
+
+
+def test_weights_match_high_precision_shared_row_and_full():
+    """The φ-weights of the stepper against 50-digit values at every mode: one row shared by
+    all rows for an operator without ξ-terms, one row per row with them (|hL̄| from 0.04 to
+    11, both branches of the φ-functions, complex σ)."""
+    from tdgl.core.etdrk4 import ETDRK4, StepControl
+    from tdgl.core.spectral import SpectralProblem
+
+    eq = tdgl.HybridTDGL(0.3 + 0.2j, 1.0, -1.0, d1=lambda t: 0.5 + 0 * t, d2=lambda t: 0 * t)
+    problem = SpectralProblem(eq, (8, 12), (0.5, 0.4), "spectral")
+    stepper = ETDRK4(problem, StepControl(), {}, -math.inf, lambda: "")
+    h = 0.1
+    cases = [
+        ((), problem.linear0[:1]),
+        ((0.7 - 0.1j, 0.4), problem.linear0 + (0.7 - 0.1j) * problem.s_xx + 0.4 * problem.s_xz),
+    ]
+    for means, linear in cases:
+        weights = stepper._weights(h, *means)
+        assert weights[0].shape == linear.shape  # (1, 12) shared, then (8, 12)
+        for index in np.ndindex(linear.shape):
+            for value, exact in zip(
+                (w[index] for w in weights), exact_weights(h * linear[index], h), strict=True
+            ):
+                # relative, with a floor of round-off on the scale h of the weights (the
+                # combinations b1, b2, b4 of large |z| are small differences of φ's)
+                assert abs(value - exact) <= 1e-13 * abs(exact) + 1e-15 * h, (means, index)
+
+
 @pytest.mark.parametrize("gamma", [0.0, -2 + 0.6j])
 def test_homogeneous_landau_ode(gamma):
     """Amplitude and phase of the homogeneous solution, to 1e-9 relative."""
