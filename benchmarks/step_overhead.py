@@ -10,8 +10,8 @@ Per scene of :mod:`work_precision` (full size: (c) and (b) at 256², (a) at 2048
 * the run's time split by what it calls: φ-weights (``_weights``), trial steps, the rest
   (set-up and the driver), in FFT-equivalents per step;
 * the element-wise work of one trial step (its kernels, each timed alone, min of repeats), with
-  the φ-weights as the run has them: one row shared by every row of the spectrum where the
-  operator has no ξ-terms, else full.
+  the φ-weights in the run's layout (one row shared by every row of the spectrum where the
+  operator has no ξ-terms, half the rows where it is point-symmetric, else full).
 
 Ratios of one run are side by side; absolute times on a shared machine are not.
 """
@@ -37,6 +37,8 @@ class Split:
 
     def __init__(self):
         self.seconds: dict[str, float] = defaultdict(float)
+        self.weight_rows = 0
+        """rows of the φ-weights the run used last (1: shared; n//2 + 1: point-symmetric)"""
         self._originals = {name: getattr(etdrk4.ETDRK4, name) for name in self.NAMES}
 
     def __enter__(self):
@@ -48,7 +50,10 @@ class Split:
         def wrapped(*a, **k):
             start = time.perf_counter()
             try:
-                return function(*a, **k)
+                result = function(*a, **k)
+                if name == "_weights":
+                    self.weight_rows = result[0].shape[0]
+                return result
             finally:
                 self.seconds[name] += time.perf_counter() - start
 
@@ -82,9 +87,9 @@ def fft_seconds(data: np.ndarray, count: int, real: bool) -> float:
     return time.perf_counter() - start
 
 
-def kernel_times(shape: tuple[int, ...], shared: bool) -> dict[str, float]:
-    """Each element-wise pass of a trial step alone, on arrays of the scene's size (complex);
-    ``shared``: the φ-weights are one row read by every row (an operator without ξ-terms)."""
+def kernel_times(shape: tuple[int, ...], weight_rows: int) -> dict[str, float]:
+    """Each element-wise pass of a trial step alone, on arrays of the scene's size (complex),
+    with φ-weights of ``weight_rows`` rows (the run's layout)."""
     rng = np.random.default_rng(0)
 
     def array(rows: int) -> np.ndarray:
@@ -93,7 +98,7 @@ def kernel_times(shape: tuple[int, ...], shared: bool) -> dict[str, float]:
 
     rows = int(np.prod(shape[:-1]))
     a = [array(rows) for _ in range(14)]
-    w = [array(1 if shared else rows) for _ in range(4)]  # E or E2, Q or b1, b2, b4
+    w = [array(weight_rows) for _ in range(4)]  # E or E2, Q or b1, b2, b4
     b, q = 1.0 + 0j, -1.0 + 0j
     return {
         "stage a": best(lambda: kernels.stage_a_kernel(w[0], a[0], w[1], *a[1:4])),
@@ -155,12 +160,11 @@ def main() -> None:
             f"{trial:.2f} + φ-weights {weights:.2f} + set-up and driver "
             f"{per_step - trial - weights:.2f}"
         )
-        shared = info["trial_steps_with_xi_terms"] == 0 and not info.get("constant_hybrid_terms")
-        times = kernel_times(state.data.shape, shared or state.data.ndim == 1)
+        times = kernel_times(state.data.shape, split.weight_rows)
         total = sum(times.values())
         print(
-            f"  element-wise passes of one trial step, each alone: {1e3 * total:.3f} ms = "
-            f"{total / fft_one:.2f} FFTs"
+            f"  element-wise passes of one trial step, each alone (φ-weights of "
+            f"{split.weight_rows} rows): {1e3 * total:.3f} ms = {total / fft_one:.2f} FFTs"
         )
         for name, seconds in times.items():
             print(f"    {name:24s} {1e3 * seconds:7.3f} ms")

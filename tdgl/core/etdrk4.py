@@ -31,9 +31,12 @@ sizes are rounded down to the grid 2^(j/8) so that the cache hits. Modes with th
 share their weights: an L̄ without ξ-terms (after the drop time, or no d1, d2) is the same in
 every row of the spectrum, and its weights are one row, computed once and read by every row
 of the stage kernels (the granular run at 256²: φ-weights 0.07 instead of 3.6 FFT-times per
-step); L̄ is even in the wave vector (so are all the symbols), so a full spectrum computes the
-φ-functions for one of each pair ±k; φ0, φ1 of hL̄/2 are formed without the φ2, φ3 that E2 and
-Q do not need, and E = E2² (one complex exponential per mode).
+step); L̄ is even in the wave vector (so are all the symbols, :mod:`tdgl.core.operators`), so
+the weights of a full (complex) spectrum with ξ-terms are its rows 0…n//2, the other rows
+reading them mirrored (half the memory of the cache and of the weights' traffic, checked
+exactly on L̄), and each row computes the φ-functions for one of each pair ±k; φ0, φ1 of hL̄/2
+are formed without the φ2, φ3 that E2 and Q do not need, and E = E2² (one complex exponential
+per mode).
 
 *Error control* (embedded, no step doubling). The last line is the exponential quadrature
 of F through F(t), the mean (F(â) + F(b̂))/2 at t + h/2 and F(ĉ) at t + h. Replacing F(ĉ)
@@ -239,10 +242,9 @@ class ETDRK4:
         self.describe_cause = describe_cause
         self.t_first = math.inf
         self._cache: OrderedDict[tuple[float, complex, complex], Weights] = OrderedDict()
-        linear0 = rows(problem.linear0)
-        self._linear0_row = linear0[:1] if np.all(linear0 == linear0[:1]) else None
-        """L0 when its rows are all equal (no ξ-terms in it): the weights without ξ-terms are
-        then one row, read by every row of the spectrum"""
+        self._linear0 = self._compact(rows(problem.linear0))
+        """the rows of L0 its weights need (one if it has no ξ-terms: the weights are then
+        one row, read by every row of the spectrum)"""
         self._history: tuple[float, np.ndarray] | None = None
         """(t, F̂) at the start of the last accepted step (the quadrature term of the estimate)"""
         self._work: list[np.ndarray] = []
@@ -269,7 +271,8 @@ class ETDRK4:
     def _weights(self, h: float, mean1: complex = 0j, mean2: complex = 0j) -> Weights:
         """E, E2, Q, b1, b2, b4 of z = hL̄ with L̄ = L0 + mean1 s_ξξ + mean2 s_ξζ (cached), as
         2D arrays (rows, last axis): one row shared by every row of the spectrum when L̄ is the
-        same in each (no ξ-terms), else one per row."""
+        same in each (no ξ-terms); the rows 0…rows//2 when L̄ is point-symmetric (the other
+        rows are their mirrors, :mod:`tdgl.core.kernels`); else one row per row."""
         key = (h, mean1, mean2)
         weights = self._cache.get(key)
         if weights is not None:
@@ -278,10 +281,10 @@ class ETDRK4:
             return weights
         p = self.problem
         if mean1 == 0 and mean2 == 0:
-            z = self._linear0_row if self._linear0_row is not None else p.linear0
+            linear = self._linear0
         else:
-            z = p.linear0 + mean1 * p.s_xx + mean2 * p.s_xz
-        z = rows(np.ascontiguousarray(h * z, dtype=complex))
+            linear = self._compact(rows(p.linear0 + mean1 * p.s_xx + mean2 * p.s_xz))
+        z = np.ascontiguousarray(h * linear, dtype=complex)
         weights = None
         if len(self._cache) >= _CACHE_SIZE:  # the least recently used entry's arrays are reused
             _, weights = self._cache.popitem(last=False)
@@ -289,10 +292,23 @@ class ETDRK4:
                 weights = None
         if weights is None:
             weights = tuple(np.empty_like(z) for _ in range(6))  # type: ignore[assignment]
-        weights_kernel(z, p.shape[-1], h, *(flat(w) for w in weights))
+        full_rows = rows(p.linear0).shape[0]
+        weights_kernel(z, full_rows, p.shape[-1], h, *(flat(w) for w in weights))
         self.info["phi_evaluations"] += 1
         self._cache[key] = weights
         return weights
+
+    def _compact(self, linear: np.ndarray) -> np.ndarray:
+        """The rows of an operator (2D: rows, last axis) that its weights need: one if all rows
+        are equal; rows 0…rows//2 if it is point-symmetric, L̄[−r, −c] = L̄[r, c] (exactly; a
+        full spectrum, three rows or more); else all."""
+        if np.all(linear == linear[:1]):
+            return linear[:1]
+        n = linear.shape[0]
+        if self.problem.real or n < 3:
+            return linear
+        mirrored = np.roll(linear[::-1, ::-1], 1, axis=(0, 1))  # [r, c] -> [−r, −c]
+        return linear[: n // 2 + 1] if np.array_equal(linear, mirrored) else linear
 
     def _hybrid_operator(self, t: float, h: float) -> tuple[complex, complex, list[Any]]:
         """Means of d1, d2 over [t, t + h] and the remainders (L(τ) − L̄) at t, t + h/2, t + h,

@@ -2,10 +2,11 @@
 
 Each kernel is one pass over memory; :mod:`tdgl.core.etdrk4` calls them on views of
 C-contiguous arrays: the stage kernels on 2D views (rows, last axis; a 1D problem is one row),
-with φ-weights of one row per row or one row shared by every row (an operator without ξ-terms
-is the same in each row: at 256² its weights are then 1/256 of the memory and stay in cache),
-the others on flat arrays. Compiled once per machine (a few seconds) and then loaded from
-numba's on-disk cache.
+with φ-weights in one of three layouts (:func:`_layout`): one row per row; one row shared by
+every row (an operator without ξ-terms is the same in each row: at 256² its weights are 1/256
+of the memory and stay in cache); or, for a point-symmetric operator on a full spectrum, the
+rows 0…n//2, which the other rows read mirrored; the other kernels on flat arrays. Compiled
+once per machine (a few seconds) and then loaded from numba's on-disk cache.
 
 At 256² the arrays (1 MB each) live in the last-level cache and a pass costs about what its
 memory traffic does, if the loop is vectorized: an output array that may alias an input makes
@@ -13,8 +14,8 @@ LLVM fall back to scalar code (an in-place kernel therefore takes the array once
 and output), a max-reduction carried in one variable is bound by the latency of its compare
 (the reductions keep four partial maxima), and arithmetic on numba's complex values is not
 vectorized where the same operations on interleaved floats are (N(A): 0.053 against 0.076 ms
-at 256², the same numbers). Measured here, 256², reading the weights of a stage from one
-shared row instead of a full array: the update 0.22 against 0.35 ms.
+at 256², the same numbers). Measured here, 256², the update with its weights in one shared
+row, in the point-symmetric half and in full: 0.22, 0.33 and 0.36 ms.
 """
 
 from __future__ import annotations
@@ -113,60 +114,145 @@ def _pairs(x: np.ndarray) -> np.ndarray:
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _row(w, r):  # pragma: no cover - compiled
-    """Row r of a weight array: its own row, or the one row shared by all (shape (1, cols))."""
-    return w[0] if w.shape[0] == 1 else w[r]
+def _layout(weight_rows, rows, k):  # pragma: no cover - compiled
+    """(data row, weight row, mirrored) of the k-th row a stage kernel visits.
+
+    The weights have one row shared by every row (``weight_rows`` 1), one row per row, or the
+    rows 0…rows//2 of a point-symmetric operator, L̄(−k) = L̄(k): row r > rows//2 then reads
+    row rows − r at the mirrored column (cols − c) % cols, and the rows are visited in the
+    order 0, 1, rows − 1, 2, rows − 2, … so that the two readers of a weight row follow each
+    other (the second reads it from cache)."""
+    if weight_rows == 1:
+        return k, 0, False
+    if weight_rows == rows or k == 0:
+        return k, k, False
+    m = (k + 1) // 2
+    if k % 2 == 1:
+        return m, m, False
+    return rows - m, m, True
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _stage_a(e2r, ur, qr, fr, o, o2, c, j):  # pragma: no cover - compiled
+    a = e2r[j] * ur[c] + qr[j] * fr[c]
+    o[c] = a
+    o2[c] = e2r[j] * a
 
 
 @numba.njit(cache=True, nogil=True)
 def stage_a_kernel(e2, uh, q, fu, out, e2a):  # pragma: no cover - compiled
     """out = â = E2·Û + Q·F̂u (the first ETDRK4 stage) and e2a = E2·â (for the third; â
     itself is not needed again)."""
-    for r in range(uh.shape[0]):
-        e2r, qr, ur, fr, o, o2 = _row(e2, r), _row(q, r), uh[r], fu[r], out[r], e2a[r]
-        for c in range(ur.size):
-            a = e2r[c] * ur[c] + qr[c] * fr[c]
-            o[c] = a
-            o2[c] = e2r[c] * a
+    rows, cols = uh.shape
+    for k in range(rows):
+        r, m, mirrored = _layout(e2.shape[0], rows, k)
+        e2r, qr, ur, fr, o, o2 = e2[m], q[m], uh[r], fu[r], out[r], e2a[r]
+        if mirrored:
+            _stage_a(e2r, ur, qr, fr, o, o2, 0, 0)
+            for c in range(1, cols):
+                _stage_a(e2r, ur, qr, fr, o, o2, c, cols - c)
+        else:
+            for c in range(cols):
+                _stage_a(e2r, ur, qr, fr, o, o2, c, c)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _stage_b(e2r, ur, qr, fr, o, c, j):  # pragma: no cover - compiled
+    o[c] = e2r[j] * ur[c] + qr[j] * fr[c]
 
 
 @numba.njit(cache=True, nogil=True)
 def stage_b_kernel(e2, uh, q, fa, out):  # pragma: no cover - compiled
     """out = E2·Û + Q·F̂a (the second ETDRK4 stage; E2·Û formed again, which costs less
     memory traffic than storing it in the first)."""
-    for r in range(uh.shape[0]):
-        e2r, qr, ur, fr, o = _row(e2, r), _row(q, r), uh[r], fa[r], out[r]
-        for c in range(ur.size):
-            o[c] = e2r[c] * ur[c] + qr[c] * fr[c]
+    rows, cols = uh.shape
+    for k in range(rows):
+        r, m, mirrored = _layout(e2.shape[0], rows, k)
+        e2r, qr, ur, fr, o = e2[m], q[m], uh[r], fa[r], out[r]
+        if mirrored:
+            _stage_b(e2r, ur, qr, fr, o, 0, 0)
+            for c in range(1, cols):
+                _stage_b(e2r, ur, qr, fr, o, c, cols - c)
+        else:
+            for c in range(cols):
+                _stage_b(e2r, ur, qr, fr, o, c, c)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _stage_c(ar, qr, br, fr, o, c, j):  # pragma: no cover - compiled
+    o[c] = ar[c] + qr[j] * (2.0 * br[c] - fr[c])
 
 
 @numba.njit(cache=True, nogil=True)
 def stage_c_kernel(e2a, q, fb, fu, out):  # pragma: no cover - compiled
     """out = E2·â + Q·(2F̂b − F̂u) (the third ETDRK4 stage), E2·â given."""
-    for r in range(e2a.shape[0]):
-        ar, qr, br, fr, o = e2a[r], _row(q, r), fb[r], fu[r], out[r]
-        for c in range(ar.size):
-            o[c] = ar[c] + qr[c] * (2.0 * br[c] - fr[c])
+    rows, cols = e2a.shape
+    for k in range(rows):
+        r, m, mirrored = _layout(q.shape[0], rows, k)
+        ar, qr, br, fr, o = e2a[r], q[m], fb[r], fu[r], out[r]
+        if mirrored:
+            _stage_c(ar, qr, br, fr, o, 0, 0)
+            for c in range(1, cols):
+                _stage_c(ar, qr, br, fr, o, c, cols - c)
+        else:
+            for c in range(cols):
+                _stage_c(ar, qr, br, fr, o, c, c)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _combine(er, w1, w2, w4, ur, f, ga, gb, gc, o, c, j):  # pragma: no cover - compiled
+    o[c] = er[j] * ur[c] + w1[j] * f[c] + w2[j] * (ga[c] + gb[c]) + w4[j] * gc[c]
 
 
 @numba.njit(cache=True, nogil=True)
 def combine_kernel(e, uh, b1, fu, b2, fa, fb, b4, fc, out):  # pragma: no cover - compiled
     """out = E·Û + b1·F̂u + b2·(F̂a + F̂b) + b4·F̂c (the ETDRK4 update)."""
-    for r in range(uh.shape[0]):
-        er, w1, w2, w4 = _row(e, r), _row(b1, r), _row(b2, r), _row(b4, r)
+    rows, cols = uh.shape
+    for k in range(rows):
+        r, m, mirrored = _layout(e.shape[0], rows, k)
+        er, w1, w2, w4 = e[m], b1[m], b2[m], b4[m]
         ur, f, ga, gb, gc, o = uh[r], fu[r], fa[r], fb[r], fc[r], out[r]
-        for c in range(ur.size):
-            o[c] = er[c] * ur[c] + w1[c] * f[c] + w2[c] * (ga[c] + gb[c]) + w4[c] * gc[c]
+        if mirrored:
+            _combine(er, w1, w2, w4, ur, f, ga, gb, gc, o, 0, 0)
+            for c in range(1, cols):
+                _combine(er, w1, w2, w4, ur, f, ga, gb, gc, o, c, cols - c)
+        else:
+            for c in range(cols):
+                _combine(er, w1, w2, w4, ur, f, ga, gb, gc, o, c, c)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _estimate(w4, f, g, c, j):  # pragma: no cover - compiled
+    g[c] = w4[j] * (f[c] - g[c])
 
 
 @numba.njit(cache=True, nogil=True)
 def estimate_kernel(b4, f_new, fc):  # pragma: no cover - compiled
     """fc = b4·(F̂(u_{n+1}) − F̂c) in place: the embedded third-order solution minus the ETDRK4
     one."""
-    for r in range(fc.shape[0]):
-        w4, f, g = _row(b4, r), f_new[r], fc[r]
-        for c in range(g.size):
-            g[c] = w4[c] * (f[c] - g[c])
+    rows, cols = fc.shape
+    for k in range(rows):
+        r, m, mirrored = _layout(b4.shape[0], rows, k)
+        w4, f, g = b4[m], f_new[r], fc[r]
+        if mirrored:
+            _estimate(w4, f, g, 0, 0)
+            for c in range(1, cols):
+                _estimate(w4, f, g, c, cols - c)
+        else:
+            for c in range(cols):
+                _estimate(w4, f, g, c, c)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _combine_estimate(
+    er, w1, w2, w4, ur, fur, ga, gb, gc, gp, o, c0, c1, c, j
+):  # pragma: no cover - compiled
+    f = fur[c]
+    m = ga[c] + gb[c]
+    x = w4[j] * gc[c]
+    w = w2[j]
+    o[c] = er[j] * ur[c] + w1[j] * f + w * m + x
+    gc[c] = w * (c0 * gp[c] + c1 * f - m) - x
 
 
 @numba.njit(cache=True, nogil=True)
@@ -176,25 +262,39 @@ def combine_estimate_kernel(
     """:func:`combine_kernel` (into ``out``), and into ``fc`` (in place) the part of the error
     estimate without F̂(u_{n+1}): −b4·F̂c + b2·(c0·F̂_{n−1} + c1·F̂_n − (F̂a + F̂b)), with c0,
     c1 = 2·l0, 2·l1 (the quadrature term's weight 4h(φ2 − 2φ3) is 2·b2)."""
-    for r in range(uh.shape[0]):
-        er, w1, w2, w4 = _row(e, r), _row(b1, r), _row(b2, r), _row(b4, r)
+    rows, cols = uh.shape
+    for k in range(rows):
+        r, m, mirrored = _layout(e.shape[0], rows, k)
+        er, w1, w2, w4 = e[m], b1[m], b2[m], b4[m]
         ur, fur, ga, gb, gc, gp, o = uh[r], fu[r], fa[r], fb[r], fc[r], f_prev[r], out[r]
-        for c in range(ur.size):
-            f = fur[c]
-            m = ga[c] + gb[c]
-            x = w4[c] * gc[c]
-            w = w2[c]
-            o[c] = er[c] * ur[c] + w1[c] * f + w * m + x
-            gc[c] = w * (c0 * gp[c] + c1 * f - m) - x
+        if mirrored:
+            _combine_estimate(er, w1, w2, w4, ur, fur, ga, gb, gc, gp, o, c0, c1, 0, 0)
+            for c in range(1, cols):
+                _combine_estimate(er, w1, w2, w4, ur, fur, ga, gb, gc, gp, o, c0, c1, c, cols - c)
+        else:
+            for c in range(cols):
+                _combine_estimate(er, w1, w2, w4, ur, fur, ga, gb, gc, gp, o, c0, c1, c, c)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _estimate_final(w4, w2, c2, f, g, c, j):  # pragma: no cover - compiled
+    g[c] += (w4[j] + c2 * w2[j]) * f[c]
 
 
 @numba.njit(cache=True, nogil=True)
 def estimate_final_kernel(b4, b2, c2, f_new, part):  # pragma: no cover - compiled
     """part += (b4 + c2·b2)·F̂(u_{n+1}): the estimate of :func:`combine_estimate_kernel`."""
-    for r in range(part.shape[0]):
-        w4, w2, f, g = _row(b4, r), _row(b2, r), f_new[r], part[r]
-        for c in range(g.size):
-            g[c] += (w4[c] + c2 * w2[c]) * f[c]
+    rows, cols = part.shape
+    for k in range(rows):
+        r, m, mirrored = _layout(b4.shape[0], rows, k)
+        w4, w2, f, g = b4[m], b2[m], f_new[r], part[r]
+        if mirrored:
+            _estimate_final(w4, w2, c2, f, g, 0, 0)
+            for c in range(1, cols):
+                _estimate_final(w4, w2, c2, f, g, c, cols - c)
+        else:
+            for c in range(cols):
+                _estimate_final(w4, w2, c2, f, g, c, c)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -235,11 +335,12 @@ def _small_arguments(z, modes, count, scale):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def weights_kernel(z, full, h, e, e2, q, b1, b2, b4):  # pragma: no cover - compiled
+def weights_kernel(z, full_rows, full, h, e, e2, q, b1, b2, b4):  # pragma: no cover
     """E = φ0(z), E2 = φ0(z/2), Q = (h/2)φ1(z/2), b1 = h(φ1 − 3φ2 + 4φ3), b2 = h(2φ2 − 4φ3),
     b4 = h(4φ3 − φ2), all of z = hL̄ (Cox–Matthews ETDRK4); the outputs flat, z as a 2D view
-    (rows, columns) whose last axis holds the first columns of ``full`` wave numbers (all of
-    them, or the half spectrum of real FFTs).
+    (rows, columns) of the first rows of ``full_rows`` (all of them, the first rows//2 + 1 of a
+    point-symmetric operator, or one row) and the first columns of ``full`` wave numbers (all
+    of them, or the half spectrum of real FFTs).
 
     The numbers of :func:`~tdgl.core.phi_functions.phi_scalar` for z/2 (φ2, φ3 not formed) and
     for z, with E = E2² (one complex exponential per mode instead of two, within a few ulp of
@@ -255,7 +356,7 @@ def weights_kernel(z, full, h, e, e2, q, b1, b2, b4):  # pragma: no cover - comp
     small, small_half, large = np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64)
     ns = nh = nl = 0
     for r in range(rows):
-        mr = (rows - r) % rows
+        mr = full_rows - r if r > 0 else 0
         for c in range(cols):
             i = r * cols + c
             zi = zf[i]
@@ -264,7 +365,7 @@ def weights_kernel(z, full, h, e, e2, q, b1, b2, b4):  # pragma: no cover - comp
                 continue
             mc = full - c if c > 0 else 0
             j = mr * cols + mc
-            if mc < cols and j < i and z[mr, mc] == zi:
+            if mr < rows and mc < cols and j < i and z[mr, mc] == zi:
                 source[i] = j
                 continue
             w = 0.5 * zi

@@ -8,7 +8,8 @@ The stencils are the ones py-pde uses on periodic Cartesian grids:
 the latter being ``d_dy(d_dx(u))`` with central differences. Their Fourier symbols,
 ``−(4/Δ²) sin²(kΔ/2)`` and ``−sin(kxΔx) sin(kyΔy)/(ΔxΔy)``, let the spectral solver advance
 exactly the semi-discrete system that py-pde's own solvers advance (``symbols="stencil"``);
-the default ``symbols="spectral"`` uses ``−k²`` and ``−kx ky``.
+the default ``symbols="spectral"`` uses ``−k²`` and ``−kx ky`` (with the first-derivative
+factors 0 at the Nyquist wave number of an even grid: all symbols are even in the wave vector).
 """
 
 from __future__ import annotations
@@ -80,10 +81,19 @@ def second_derivative_symbol(k: np.ndarray, spacing: float, kind: SymbolKind) ->
 
 
 def first_derivative_symbol(k: np.ndarray, spacing: float, kind: SymbolKind) -> np.ndarray:
-    """Fourier symbol of ∂ divided by i: ``k`` (spectral) or ``sin(kΔ)/Δ`` (stencil)."""
-    if kind == "spectral":
-        return k
-    return np.sin(k * spacing) / spacing
+    """Fourier symbol of ∂ divided by i: ``k`` (spectral) or ``sin(kΔ)/Δ`` (stencil), for the
+    FFT wave numbers ``k`` of :func:`wavenumbers`.
+
+    Both are exactly 0 at the Nyquist wave number of an even number of points: that mode is
+    its own mirror (k = −N/2 and N/2 alias), an odd derivative of its symmetric interpolant
+    vanishes at the grid points, and the central difference of (−1)^j is 0 (the stencil's
+    sin(π)/Δ, up to the round-off of π). With any other value the mixed symbol s_ξζ would not
+    be even, s_ξζ(−k) ≠ s_ξζ(k), at that row and column.
+    """
+    symbol = np.array(k, dtype=float) if kind == "spectral" else np.sin(k * spacing) / spacing
+    if symbol.size % 2 == 0:
+        symbol[symbol.size // 2] = 0.0
+    return symbol
 
 
 def hybrid_symbols(

@@ -101,31 +101,58 @@ def exact_weights(z: complex, h: float) -> list[complex]:
         ]
 
 
-def test_weights_match_high_precision_shared_row_and_full():
-    """The φ-weights of the stepper against 50-digit values at every mode: one row shared by
-    all rows for an operator without ξ-terms, one row per row with them (|hL̄| from 0.04 to
-    11, both branches of the φ-functions, complex σ)."""
+@pytest.mark.parametrize("shape", [(8, 12), (7, 9)])
+def test_weights_match_high_precision_in_every_layout(shape):
+    """The φ-weights of the stepper against 50-digit values at every mode of the spectrum
+    (|hL̄| from 0.04 to about 11: both branches of the φ-functions; complex σ), read by the
+    layout rule of :mod:`tdgl.core.kernels`: one row shared by all rows (no ξ-terms), rows
+    0…n//2 of a point-symmetric operator (row r > n//2 reads row n − r at column −c), one row
+    per row (real arithmetic, half spectrum)."""
     from tdgl.core.etdrk4 import ETDRK4, StepControl
     from tdgl.core.spectral import SpectralProblem
 
     eq = tdgl.HybridTDGL(0.3 + 0.2j, 1.0, -1.0, d1=lambda t: 0.5 + 0 * t, d2=lambda t: 0 * t)
-    problem = SpectralProblem(eq, (8, 12), (0.5, 0.4), "spectral")
-    stepper = ETDRK4(problem, StepControl(), {}, -math.inf, lambda: "")
-    h = 0.1
-    cases = [
-        ((), problem.linear0[:1]),
-        ((0.7 - 0.1j, 0.4), problem.linear0 + (0.7 - 0.1j) * problem.s_xx + 0.4 * problem.s_xz),
-    ]
-    for means, linear in cases:
-        weights = stepper._weights(h, *means)
-        assert weights[0].shape == linear.shape  # (1, 12) shared, then (8, 12)
-        for index in np.ndindex(linear.shape):
-            for value, exact in zip(
-                (w[index] for w in weights), exact_weights(h * linear[index], h), strict=True
-            ):
+    h, means = 0.1, (0.7 - 0.1j, 0.4)
+    n = shape[0]
+    for real, layout in ((False, "shared"), (False, "point"), (True, "full")):
+        problem = SpectralProblem(eq, shape, (0.5, 0.4), "spectral", real=real)
+        stepper = ETDRK4(problem, StepControl(), {}, -math.inf, lambda: "")
+        if layout == "shared":
+            weights, linear = stepper._weights(h), problem.linear0
+        else:
+            weights = stepper._weights(h, *means)
+            linear = problem.linear0 + means[0] * problem.s_xx + means[1] * problem.s_xz
+        expected_rows = {"shared": 1, "point": n // 2 + 1, "full": n}[layout]
+        assert weights[0].shape == (expected_rows, linear.shape[1])
+        for r, c in np.ndindex(linear.shape):
+            if layout == "shared":
+                at = (0, c)
+            elif layout == "point" and r > n // 2:
+                at = (n - r, (-c) % linear.shape[1])
+            else:
+                at = (r, c)
+            exact = exact_weights(h * linear[r, c], h)
+            for w, value in zip(weights, exact, strict=True):
                 # relative, with a floor of round-off on the scale h of the weights (the
                 # combinations b1, b2, b4 of large |z| are small differences of φ's)
-                assert abs(value - exact) <= 1e-13 * abs(exact) + 1e-15 * h, (means, index)
+                assert abs(w[at] - value) <= 1e-13 * abs(value) + 1e-15 * h, (layout, r, c)
+
+
+def test_spectral_symbols_are_even_in_the_wave_vector():
+    """s(−k) = s(k) for every symbol on even and odd grids (the point symmetry the compact
+    weights use): the first-derivative factors of s_ξζ vanish at an even grid's Nyquist
+    wave number, where the mirror of the mode is the mode itself."""
+    from tdgl.core import operators
+
+    for shape in ((8, 12), (7, 9), (6, 5)):
+        for kind in ("spectral", "stencil"):
+            s_xx, s_xz = operators.hybrid_symbols(shape, (0.5, 0.4), kind)
+            mirror = np.roll(s_xz[::-1, ::-1], 1, axis=(0, 1))
+            assert np.array_equal(s_xz, mirror), (shape, kind)
+            assert np.array_equal(s_xx[:, 0], np.roll(s_xx[::-1, 0], 1)), (shape, kind)
+        k = operators.wavenumbers(shape[0], 0.5)
+        symbol = operators.first_derivative_symbol(k, 0.5, "spectral")
+        assert np.array_equal(symbol[k > 0], k[k > 0])  # exact elsewhere
 
 
 @pytest.mark.parametrize("gamma", [0.0, -2 + 0.6j])
@@ -191,8 +218,13 @@ def test_linear_modes_with_time_dependent_hybrid_terms():
     result = tdgl.solve(eq, state, t_end, tolerance=1e-12, hybrid_cutoff=math.inf)
     kx = np.fft.fftfreq(8, 1 / 8)[:, None]
     kz = np.fft.fftfreq(8, 1 / 8)[None, :]
+    odd = np.where(np.abs(np.fft.fftfreq(8, 1 / 8)) == 4, 0.0, np.fft.fftfreq(8, 1 / 8))
+    # ∂ξ∂ζ's first-derivative factors vanish at the Nyquist wave number (operators)
     exact = spectrum * np.exp(
-        sigma * t_end - kx**2 * int_d1(t_end) - kx * kz * int_d2(t_end) - d * kz**2 * t_end
+        sigma * t_end
+        - kx**2 * int_d1(t_end)
+        - odd[:, None] * odd[None, :] * int_d2(t_end)
+        - d * kz**2 * t_end
     )
     np.testing.assert_allclose(np.fft.fft2(result.data), exact, rtol=1e-8, atol=1e-10)
 
