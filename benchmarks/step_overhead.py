@@ -25,6 +25,7 @@ from collections import defaultdict
 import numpy as np
 
 from tdgl.core import etdrk4, kernels
+from tdgl.core.kernels import flat
 
 from . import work_precision as wp
 from .report import machine
@@ -104,14 +105,16 @@ def kernel_times(shape: tuple[int, ...], weight_rows: int) -> dict[str, float]:
         "stage a": best(lambda: kernels.stage_a_kernel(w[0], a[0], w[1], *a[1:4])),
         "stage b": best(lambda: kernels.stage_b_kernel(w[0], a[0], w[1], *a[1:3])),
         "stage c": best(lambda: kernels.stage_c_kernel(a[0], w[1], *a[1:4])),
-        "3 × N in place": 3 * best(lambda: kernels.nonlinear(a[6], b, q)),
+        "3 × N in place": 3 * best(lambda: kernels.nonlinear_kernel(flat(a[6]), b, q, True)),
         "update + estimate part": best(
             lambda: kernels.combine_estimate_kernel(
                 w[0], a[0], w[1], a[1], w[2], a[2], a[3], w[3], a[4], a[5], 0.5, 0.5, a[10]
             )
         ),
         "copy of Â(t+h)": best(lambda: np.copyto(a[11], a[0])),
-        "N and max|A(t+h)|": best(lambda: kernels.nonlinear_and_max(a[0], b, q, a[12])),
+        "N and max|A(t+h)|": best(
+            lambda: kernels.nonlinear_max_kernel(flat(a[0]), b, q, True, flat(a[12]))
+        ),
         "estimate final": best(
             lambda: kernels.estimate_final_kernel(w[3], w[2], 0.75, a[2], a[3])
         ),

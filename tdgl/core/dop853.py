@@ -38,7 +38,7 @@ from scipy.integrate import DOP853
 
 from .errors import BlowUpError
 from .etdrk4 import StepControl, check_amplitude
-from .kernels import max_abs, nonlinear_and_max
+from .kernels import max_abs
 from .spectral import SpectralProblem
 from .wellposedness import evaluate
 
@@ -118,11 +118,8 @@ class DOP853Stepper:
         """L(τ)Â + N̂(A), recording max|A|."""
         p = self.problem
         vh = y.reshape(self.spectral_shape)
-        v = p.backward(vh)
-        n = np.empty_like(v)
-        self._amplitude = nonlinear_and_max(v, p.beta, p.quintic, n)
+        out, self._amplitude = p.nonlinear_and_max(p.backward(vh))
         self.info["nonlinear_evaluations"] += 1
-        out = p.forward(n, overwrite=True)
         linear = p.linear0
         if p.has_hybrid_terms and t < self.drop_time:
             d1, d2 = evaluate(p.d1, np.array([t]))[0], evaluate(p.d2, np.array([t]))[0]

@@ -44,73 +44,57 @@ def _abs2(a):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def nonlinear_kernel(u, beta, quintic, has_quintic):  # pragma: no cover - compiled
+def nonlinear_real_kernel(u, beta, quintic, has_quintic):  # pragma: no cover - compiled
     """u = βu|u|² (+ εγ u|u|⁴) in place, for a flat real array (real β, εγ)."""
     for i in range(u.size):
         a = u[i]
         u[i] = _nonlinear(a, a * a, beta, quintic, has_quintic)
 
 
+@numba.njit(cache=True, nogil=True)
+def nonlinear_max_real_kernel(u, beta, quintic, has_quintic, out):  # pragma: no cover
+    """out = βu|u|² (+ εγ u|u|⁴) and max|u| returned (NaN if any entry is NaN), flat real
+    arrays; two loops, the second over u while it is in cache (LLVM vectorizes neither when
+    they are fused)."""
+    for i in range(u.size):
+        a = u[i]
+        out[i] = _nonlinear(a, a * a, beta, quintic, has_quintic)
+    return max_abs_kernel(u)
+
+
 @numba.njit(cache=True, nogil=True, inline="always")
-def _nonlinear_pair(x, y, br, bi, qr, qi, has_quintic):  # pragma: no cover - compiled
-    """βa|a|² (+ εγ a|a|⁴) of a = x + iy, in real arithmetic: the same operations as the
-    complex ones, which LLVM does not vectorize on numba's complex values."""
+def _nonlinear_pair(v, out, k, br, bi, qr, qi, has_quintic):  # pragma: no cover - compiled
+    """out[k] = βa|a|² (+ εγ a|a|⁴) of a = v[k] (v, out complex arrays as interleaved floats),
+    in real arithmetic: the same operations as the complex ones, which LLVM does not
+    vectorize on numba's complex values."""
+    x, y = v[2 * k], v[2 * k + 1]
     a2 = x * x + y * y
     cr, ci = br * a2, bi * a2
     if has_quintic:
         cr += qr * a2 * a2
         ci += qi * a2 * a2
-    return cr * x - ci * y, cr * y + ci * x
+    out[2 * k], out[2 * k + 1] = cr * x - ci * y, cr * y + ci * x
 
 
 @numba.njit(cache=True, nogil=True)
-def nonlinear_pairs_kernel(v, br, bi, qr, qi, has_quintic):  # pragma: no cover - compiled
-    """v = βv|v|² (+ εγ v|v|⁴) in place, v a complex array as interleaved floats (re, im)."""
-    for k in range(v.size // 2):
-        v[2 * k], v[2 * k + 1] = _nonlinear_pair(
-            v[2 * k], v[2 * k + 1], br, bi, qr, qi, has_quintic
-        )
+def nonlinear_kernel(u, beta, quintic, has_quintic):  # pragma: no cover - compiled
+    """u = βu|u|² (+ εγ u|u|⁴) in place, for a flat complex array (in real arithmetic: 0.053
+    against 0.076 ms at 256², the same numbers)."""
+    v = u.view(np.float64)
+    b, q = complex(beta), complex(quintic)
+    for k in range(u.size):
+        _nonlinear_pair(v, v, k, b.real, b.imag, q.real, q.imag, has_quintic)
 
 
 @numba.njit(cache=True, nogil=True)
-def nonlinear_pairs_out_kernel(v, out, br, bi, qr, qi, has_quintic):  # pragma: no cover
-    """out = βv|v|² (+ εγ v|v|⁴), both interleaved floats; :func:`nonlinear_pairs_kernel`
-    into another array (the input kept)."""
-    for k in range(v.size // 2):
-        out[2 * k], out[2 * k + 1] = _nonlinear_pair(
-            v[2 * k], v[2 * k + 1], br, bi, qr, qi, has_quintic
-        )
-
-
-def nonlinear(u: np.ndarray, beta: complex, quintic: complex, out: np.ndarray | None = None):
-    """βu|u|² (+ εγ u|u|⁴, skipped when εγ = 0) of a C-contiguous real or complex array, in
-    place (or into ``out``, an array like u); complex data in real arithmetic."""
-    has_quintic = quintic != 0
-    if u.dtype == np.complex128:
-        b, q = complex(beta), complex(quintic)
-        if out is None:
-            nonlinear_pairs_kernel(_pairs(u), b.real, b.imag, q.real, q.imag, has_quintic)
-        else:
-            nonlinear_pairs_out_kernel(
-                _pairs(u), _pairs(out), b.real, b.imag, q.real, q.imag, has_quintic
-            )
-        return
-    if out is not None:
-        np.copyto(out, u)
-        u = out
-    nonlinear_kernel(flat(u), beta, quintic, has_quintic)
-
-
-def nonlinear_and_max(u: np.ndarray, beta: complex, quintic: complex, out: np.ndarray) -> float:
-    """:func:`nonlinear` of u into ``out`` and max|u| (NaN if u has a NaN), the second pass
-    over u while it is in cache."""
-    nonlinear(u, beta, quintic, out)
-    return max_abs(u)
-
-
-def _pairs(x: np.ndarray) -> np.ndarray:
-    """A complex C-contiguous array as its flat interleaved floats (a view)."""
-    return flat(x).view(np.float64)
+def nonlinear_max_kernel(u, beta, quintic, has_quintic, out):  # pragma: no cover - compiled
+    """out = βu|u|² (+ εγ u|u|⁴) and max|u| returned (NaN if any entry is NaN), flat complex
+    arrays (see :func:`nonlinear_max_real_kernel`)."""
+    v, w = u.view(np.float64), out.view(np.float64)
+    b, q = complex(beta), complex(quintic)
+    for k in range(u.size):
+        _nonlinear_pair(v, w, k, b.real, b.imag, q.real, q.imag, has_quintic)
+    return max_abs_kernel(u)
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
@@ -425,14 +409,18 @@ def max_abs(x: np.ndarray) -> float:
     return float(max_abs_kernel(x.reshape(-1)))
 
 
+_NOT_CONTIGUOUS = "internal error: ETDRK4 kernels need C-contiguous arrays"
+
+
 def rows(x: np.ndarray) -> np.ndarray:
     """A 2D view (rows, last axis) of a C-contiguous array (1D: one row; never a copy)."""
-    return flat(x).reshape(-1, x.shape[-1])
+    if not x.flags.c_contiguous:
+        raise ValueError(_NOT_CONTIGUOUS)
+    return x if x.ndim == 2 else x.reshape(-1, x.shape[-1])
 
 
 def flat(x: np.ndarray) -> np.ndarray:
     """A flat view of a C-contiguous array (never a copy: the kernels write into it)."""
     if not x.flags.c_contiguous:
-        msg = "internal error: ETDRK4 kernels need C-contiguous arrays"
-        raise ValueError(msg)
+        raise ValueError(_NOT_CONTIGUOUS)
     return x.reshape(-1)

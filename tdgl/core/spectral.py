@@ -88,6 +88,10 @@ class SpectralProblem:
             self.linear0 = np.broadcast_to(eq.sigma + eq.d * s_zz[None, :], shape).copy()
             self.s_xx, self.s_xz = operators.hybrid_symbols(shape, spacing, symbols)
             self.d1, self.d2 = eq.d1, eq.d2
+        self._nonlinear = kernels.nonlinear_real_kernel if real else kernels.nonlinear_kernel
+        self._nonlinear_max = (
+            kernels.nonlinear_max_real_kernel if real else kernels.nonlinear_max_kernel
+        )
         if real:
             half = shape[-1] // 2 + 1
             self.linear0 = np.ascontiguousarray(self.linear0[..., :half])
@@ -123,7 +127,7 @@ class SpectralProblem:
     def nonlinear(self, u: np.ndarray) -> np.ndarray:
         """N̂ = FFT(βA|A|² + εγA|A|⁴) of the physical field ``u`` (no quintic work if εγ = 0)."""
         n = np.array(u, dtype=self.dtype, order="C")
-        kernels.nonlinear(n, self.beta, self.quintic)
+        self._nonlinear(n.reshape(-1), self.beta, self.quintic, self.quintic != 0)
         return self.forward(n, overwrite=True)
 
     def nonlinear_and_max(
@@ -133,15 +137,20 @@ class SpectralProblem:
         same kernel (NaN if u has a NaN); ``out``: an array like u for N (complex FFTs then
         return N̂ in it)."""
         n = np.empty_like(u, dtype=self.dtype) if out is None else out
-        u = np.ascontiguousarray(u, dtype=self.dtype)
-        amplitude = kernels.nonlinear_and_max(u, self.beta, self.quintic, n)
-        return self.forward(n, overwrite=True), amplitude
+        amplitude = self._nonlinear_max(
+            np.ascontiguousarray(u, dtype=self.dtype).reshape(-1),
+            self.beta,
+            self.quintic,
+            self.quintic != 0,
+            n.reshape(-1),
+        )
+        return self.forward(n, overwrite=True), float(amplitude)
 
     def nonlinear_spectral(self, vh: np.ndarray, overwrite: bool = False) -> np.ndarray:
         """N̂ of the field whose Fourier coefficients are ``vh`` (two FFTs, one fused pass);
         ``overwrite``: ``vh`` may be destroyed (complex FFTs then work in its memory)."""
         v = self.backward(vh, overwrite)
-        kernels.nonlinear(v, self.beta, self.quintic)
+        self._nonlinear(v.reshape(-1), self.beta, self.quintic, self.quintic != 0)
         return self.forward(v, overwrite=True)
 
 
