@@ -105,7 +105,12 @@ def _layout(weight_rows, rows, k):  # pragma: no cover - compiled
     rows 0…rows//2 of a point-symmetric operator, L̄(−k) = L̄(k): row r > rows//2 then reads
     row rows − r at the mirrored column (cols − c) % cols, and the rows are visited in the
     order 0, 1, rows − 1, 2, rows − 2, … so that the two readers of a weight row follow each
-    other (the second reads it from cache)."""
+    other (the second reads it from cache).
+
+    Each stage kernel writes this row loop out around its inlined element function: one loop
+    taking the element function as an argument compiles, but numba's on-disk cache did not
+    hold it (compiled again in every process, tried here), and an index array for the mirrored
+    columns would stop the inner loops from vectorizing."""
     if weight_rows == 1:
         return k, 0, False
     if weight_rows == rows or k == 0:
