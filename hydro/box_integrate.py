@@ -1,0 +1,244 @@
+"""Time integration of the shearing box: Rosenbrock–W methods with per-mode 4×4 solves.
+
+A W-method (:mod:`hydro.rosenbrock`) is linearly implicit and keeps its order for any matrix
+W. Here W is the exact Jacobian of the uniform state, block diagonal in the sheared Fourier
+modes: the 4×4 block of each mode at the middle of the step (:meth:`hydro.shearing_box.
+ShearingBoxDNS.blocks`, 𝓛0 at the Kelvin wavevector), so that the stiff linear dynamics —
+sound, diffusion, the shear of every mode — is implicit and each stage costs one batched 4×4
+product (the inverses of I − γhW are formed once per step). The embedded solution gives the
+error estimate, measured against ``rtol`` times the size of the deviation from the uniform
+state (fields weighted by their natural scales) plus ``atol`` per mode; the step is
+controlled as usual for a pair of orders (p, p − 1) (:data:`SAFETY`, :data:`GROWTH`).
+:data:`METHOD` (ROS34PW2, order 3) is the default, chosen by the measurements in
+docs/hydro.md; ROS2 (order 2) is the alternative.
+
+After every accepted step the strain is brought back to |S| ≤ L_x/(2L_y) by a remap by the
+nearest whole number of box lengths (exact); steps end on the requested output times.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+
+from coefficients.validation import real_scalar
+
+from .rosenbrock import TABLEAUS, step
+from .shearing_box import FIELDS, ShearingBoxDNS
+
+METHOD = "ROS34PW2"
+"""The default Rosenbrock–W method (:data:`hydro.rosenbrock.TABLEAUS`)."""
+SAFETY = 0.9
+"""Safety factor of the step-size controller."""
+GROWTH = (0.2, 4.0)
+"""Smallest and largest factor by which the step may change."""
+
+
+@dataclass(frozen=True)
+class BoxRun:
+    """A shearing-box run.
+
+    Attributes:
+        tau: the output times τ = ε²t.
+        nu, u, w, theta: the primitive deviations (ν − ν0, u − εy, w, θ − θ0) in the
+            laboratory frame on :meth:`ShearingBoxDNS.grid`, shape (len(tau), N_x, N_y).
+        status: "tau_end", "failed" (a non-physical state, or the step collapsed) or
+            "interrupted" (Ctrl-C: the outputs reached so far).
+        message: one line saying what happened.
+        stats: steps, rejected steps, right-hand sides, block evaluations, remaps, wall time.
+    """
+
+    tau: np.ndarray
+    nu: np.ndarray
+    u: np.ndarray
+    w: np.ndarray
+    theta: np.ndarray
+    status: str
+    message: str
+    stats: dict = field(default_factory=dict)
+
+
+def _apply(inverse: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """The per-mode 4×4 matrices (kx, ky, 4, 4) applied to a state (4, kx, ky)."""
+    return np.einsum("xyab,bxy->axy", inverse, vector)
+
+
+def run(
+    box: ShearingBoxDNS,
+    initial: dict[str, np.ndarray],
+    tau_end: float,
+    outputs: list[float] | np.ndarray,
+    *,
+    rtol: float = 1e-6,
+    atol: float = 1e-12,
+    h0: float | None = None,
+    method: str = METHOD,
+    progress: Callable[[float], None] | None = None,
+) -> BoxRun:
+    """Integrate from the primitive deviations ``initial`` (laboratory frame, τ = 0) to
+    ``tau_end``, storing the fields at ``outputs`` (ascending, in [0, tau_end]).
+
+    Args:
+        box: the discretisation.
+        initial: deviations by name (:data:`hydro.shearing_box.FIELDS`; missing ones zero).
+        tau_end: the final τ > 0.
+        outputs: the output times.
+        rtol: relative tolerance (of the deviation from uniform shear).
+        atol: absolute tolerance (in units of the fields' natural scales, per mode).
+        h0: the first step (default 1e-4 of the span).
+        method: the Rosenbrock–W method, a name of :data:`hydro.rosenbrock.TABLEAUS`.
+        progress: called with τ after every accepted step.
+
+    Returns:
+        :class:`BoxRun`.
+    """
+    tau_end = real_scalar("tau_end", tau_end, positive=True)
+    if method not in TABLEAUS:
+        msg = f"method = {method!r} is not one of {tuple(TABLEAUS)}"
+        raise ValueError(msg)
+    tableau = TABLEAUS[method]
+    exponent = -1.0 / tableau.order
+    rtol = real_scalar("rtol", rtol, positive=True)
+    atol = real_scalar("atol", atol, positive=True)
+    times = np.asarray(outputs, dtype=float)
+    if times.ndim != 1 or times.size == 0 or np.any(np.diff(times) < 0):
+        msg = f"outputs must be an ascending 1-D list of times, got {outputs!r}"
+        raise ValueError(msg)
+    if times[0] < 0 or times[-1] > tau_end or not np.all(np.isfinite(times)):
+        msg = (
+            f"outputs must lie in [0, tau_end = {tau_end:g}], got {times.min():g} … "
+            f"{times.max():g}"
+        )
+        raise ValueError(msg)
+    grid = box.grid_
+    y = box.conservative(initial)
+    weights = 1.0 / box.scales[:, None, None]
+    count = float(np.sqrt(y[0].size))
+    eye = np.eye(4)
+    tau, strain, h = 0.0, 0.0, (h0 or 1e-4 * tau_end)
+    stats = {"steps": 0, "rejected": 0, "rhs": 0, "blocks": 0, "remaps": 0}
+    frames: list[dict[str, np.ndarray]] = []
+    stored: list[float] = []
+    started = time.perf_counter()
+    status, message = "tau_end", f"reached τ = {tau_end:.6g}"
+    pending = list(times)
+
+    def store() -> None:
+        while pending and pending[0] <= tau + 1e-12 * max(1.0, tau_end):
+            frames.append(box.primitive(y, strain))
+            stored.append(pending.pop(0))
+
+    store()
+    try:
+        f0 = box.rhs(y, strain)
+        stats["rhs"] += 1
+        while tau < tau_end * (1 - 1e-14):
+            target = min(tau_end, pending[0]) if pending else tau_end
+            h = min(h, target - tau)
+            end_strain = strain + h / box.eps
+            w = box.blocks(strain + 0.5 * h / box.eps)
+            inverse = np.linalg.inv(eye - tableau.gamma * h * w)
+            column = _MeanColumn(box, y, tableau.gamma * h)
+            stats["blocks"] += 1
+
+            def rhs(
+                t: float, state: np.ndarray, s0: float = strain, t0: float = tau
+            ) -> np.ndarray:
+                return box.rhs(state, s0 + (t - t0) / box.eps)
+
+            new, error = step(
+                tableau, rhs, tau, y, h,
+                lambda v, m=inverse, c=column: c.solve(v, _apply(m, v)),
+                lambda v, m=w, c=column: c.multiply(v, _apply(m, v)),
+                first=f0,
+            )  # fmt: skip
+            stats["rhs"] += tableau.stages - 1
+            new = new * grid.mask(end_strain)
+            error = column.solve(error, _apply(inverse, error))  # stiff parts filtered out
+            size = np.sqrt(np.sum(np.abs(y * weights) ** 2))
+            norm = np.sqrt(np.sum(np.abs(error * weights) ** 2)) / (rtol * size + atol * count)
+            if not np.isfinite(norm):
+                norm = np.inf
+            if norm > 1.0:
+                stats["rejected"] += 1
+                h *= max(GROWTH[0], SAFETY * norm**exponent) if np.isfinite(norm) else GROWTH[0]
+                if h < 1e-12 * max(tau_end, 1.0):
+                    status, message = "failed", f"the step collapsed at τ = {tau:.6g}"
+                    break
+                continue
+            reason = _unphysical(box, new)
+            if reason is not None:
+                stats["rejected"] += 1
+                h *= GROWTH[0]
+                if h < 1e-12 * max(tau_end, 1.0):
+                    status, message = "failed", f"{reason} at τ = {tau:.6g}"
+                    break
+                continue
+            tau, y, strain = tau + h, new, end_strain
+            stats["steps"] += 1
+            lengths = int(np.rint(strain / grid.remap_strain))
+            if lengths:
+                y = grid.remap(y, lengths)
+                strain -= lengths * grid.remap_strain
+                stats["remaps"] += 1
+            store()
+            if progress is not None:
+                progress(tau)
+            f0 = box.rhs(y, strain)
+            stats["rhs"] += 1
+            h *= min(GROWTH[1], SAFETY * norm**exponent) if norm > 0 else GROWTH[1]
+    except KeyboardInterrupt:
+        status, message = "interrupted", f"interrupted (Ctrl-C) at τ = {tau:.6g}"
+    stats["wall_s"] = time.perf_counter() - started
+    fields = {n: np.array([f[n] for f in frames]) for n in FIELDS}
+    return BoxRun(np.array(stored), **fields, status=status, message=message, stats=stats)
+
+
+class _MeanColumn:
+    """W on the k_x = 0 row: the exact Jacobian of the x-averaged state (the layering geometry's,
+    :meth:`LayeringDNS.jacobian`, dense in y), so that a layer's own stiffness — sound and
+    diffusion where ν and θ differ by O(1) from ν0, θ0 — is implicit too; the other rows keep
+    the uniform-state blocks."""
+
+    def __init__(self, box: ShearingBoxDNS, spectra: np.ndarray, gamma_h: float) -> None:
+        self.box = box
+        self.jacobian = box.column.jacobian(box.mean_state(spectra)) / box.eps**2
+        size = self.jacobian.shape[0]
+        self.lu = scipy.linalg.lu_factor(np.eye(size) - gamma_h * self.jacobian)
+
+    def _physical(self, row: np.ndarray) -> np.ndarray:
+        return np.fft.ifft(row, axis=-1).reshape(-1)
+
+    def _spectral(self, values: np.ndarray) -> np.ndarray:
+        return np.fft.fft(values.reshape(4, -1), axis=-1)
+
+    def solve(self, v: np.ndarray, others: np.ndarray) -> np.ndarray:
+        """(I − γhW)⁻¹ v: the dense solve on the k_x = 0 row, ``others`` elsewhere."""
+        row = self._physical(v[:, 0, :])
+        solved = scipy.linalg.lu_solve(self.lu, row.real) + 1j * scipy.linalg.lu_solve(
+            self.lu, row.imag
+        )
+        others[:, 0, :] = self._spectral(solved)
+        return others
+
+    def multiply(self, v: np.ndarray, others: np.ndarray) -> np.ndarray:
+        """W v: the Jacobian on the k_x = 0 row, ``others`` elsewhere."""
+        row = self._physical(v[:, 0, :])
+        others[:, 0, :] = self._spectral(self.jacobian @ row)
+        return others
+
+
+def _unphysical(box: ShearingBoxDNS, spectra: np.ndarray) -> str | None:
+    """Why the state is not physical (ν ∉ (0, 1), θ ≤ 0), or None."""
+    c = box.grid_.inverse(spectra) + box.base[:, None, None]
+    if not np.all(np.isfinite(c)):
+        return "a non-finite state"
+    if np.any(c[0] <= 0.0) or np.any(c[0] >= 1.0):
+        return "ν left (0, 1)"
+    if np.any(c[3] <= 0.0):
+        return "θ ≤ 0"
+    return None
