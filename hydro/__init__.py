@@ -15,6 +15,7 @@ dense operation is sized before it runs (:func:`hydro.dns.dense_memory`, refused
 memory limit).
 """
 
+from .box_integrate import BoxRun
 from .branches import LayerBranch, Onset, SteadyPoint, onsets
 from .diagnosis import PressureCubic, pressure_cubic
 from .dns import LayeringDNS
@@ -22,10 +23,12 @@ from .fit import CubicFit, TooFewSamplesError, fit_cubic
 from .integrate import DNSRun
 from .normal_form import NormalForm, normal_form
 from .reduction import LandauCoefficients, Slaving
+from .shearing_box import ShearingBoxDNS
 from .steady import Setting, StateSummary, SteadyLayers
 from .tdgl_coefficients import tdgl_coefficients
 
 __all__ = [
+    "BoxRun",
     "CubicFit",
     "DNSRun",
     "LandauCoefficients",
@@ -35,6 +38,7 @@ __all__ = [
     "Onset",
     "PressureCubic",
     "Setting",
+    "ShearingBoxDNS",
     "Slaving",
     "StateSummary",
     "SteadyLayers",

@@ -36,6 +36,11 @@ SAFETY = 0.9
 """Safety factor of the step-size controller."""
 GROWTH = (0.2, 4.0)
 """Smallest and largest factor by which the step may change."""
+LAYER = 1e-2
+"""Relative departure of the x-averaged ν or θ from ν0, θ0 above which the k_x = 0 row of W is
+the column's exact dense Jacobian (:class:`_MeanColumn`); below it the uniform-state blocks
+are that Jacobian to this accuracy, and the dense one (most of a step's cost at 128²:
+benchmarks/shearing_box.py) is skipped."""
 
 
 @dataclass(frozen=True)
@@ -142,7 +147,7 @@ def run(
             end_strain = strain + h / box.eps
             w = box.blocks(strain + 0.5 * h / box.eps)
             inverse = np.linalg.inv(eye - tableau.gamma * h * w)
-            column = _MeanColumn(box, y, tableau.gamma * h)
+            column = _MeanColumn.where_needed(box, y, tableau.gamma * h)
             stats["blocks"] += 1
 
             def rhs(
@@ -204,11 +209,23 @@ class _MeanColumn:
     diffusion where ν and θ differ by O(1) from ν0, θ0 — is implicit too; the other rows keep
     the uniform-state blocks."""
 
-    def __init__(self, box: ShearingBoxDNS, spectra: np.ndarray, gamma_h: float) -> None:
+    def __init__(self, box: ShearingBoxDNS, mean: np.ndarray, gamma_h: float) -> None:
         self.box = box
-        self.jacobian = box.column.jacobian(box.mean_state(spectra)) / box.eps**2
+        self.jacobian = box.column.jacobian(mean) / box.eps**2
         size = self.jacobian.shape[0]
         self.lu = scipy.linalg.lu_factor(np.eye(size) - gamma_h * self.jacobian)
+
+    @classmethod
+    def where_needed(
+        cls, box: ShearingBoxDNS, spectra: np.ndarray, gamma_h: float
+    ) -> _MeanColumn | _UniformColumn:
+        """The dense column where the x-mean state departs from uniform by more than
+        :data:`LAYER`, else the blocks alone."""
+        mean = box.mean_state(spectra)
+        nu, _, _, energy = mean.reshape(4, -1)
+        theta = 2.0 * energy / nu
+        departure = max(np.abs(nu / box.nu0 - 1).max(), np.abs(theta / box.theta0 - 1).max())
+        return cls(box, mean, gamma_h) if departure > LAYER else _UniformColumn()
 
     def _physical(self, row: np.ndarray) -> np.ndarray:
         return np.fft.ifft(row, axis=-1).reshape(-1)
@@ -229,6 +246,18 @@ class _MeanColumn:
         """W v: the Jacobian on the k_x = 0 row, ``others`` elsewhere."""
         row = self._physical(v[:, 0, :])
         others[:, 0, :] = self._spectral(self.jacobian @ row)
+        return others
+
+
+class _UniformColumn:
+    """W on the k_x = 0 row: the uniform-state blocks, as on every other row."""
+
+    @staticmethod
+    def solve(_v: np.ndarray, others: np.ndarray) -> np.ndarray:
+        return others
+
+    @staticmethod
+    def multiply(_v: np.ndarray, others: np.ndarray) -> np.ndarray:
         return others
 
 

@@ -22,6 +22,7 @@ coincide.
 from __future__ import annotations
 
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -33,6 +34,9 @@ from coefficients.validation import check_memory, integer_at_least, memory_limit
 from .box_equations import BoxFlux
 from .dns import LayeringDNS
 from .sheared_grid import DEALIAS, ShearedGrid
+
+if TYPE_CHECKING:
+    from .box_integrate import BoxRun
 
 FIELDS = ("nu", "u", "w", "theta")
 """The names of the primitive deviations (ν − ν0, u − εy, w, θ − θ0)."""
@@ -216,6 +220,20 @@ class ShearingBoxDNS:
         nx = self.grid_.points[0]
         row = np.fft.ifft(spectra[:, 0, :], axis=-1).real / nx
         return (row + self.base[:, None]).reshape(-1)
+
+    def run(
+        self,
+        initial: dict[str, np.ndarray],
+        tau_end: float,
+        outputs: list[float] | np.ndarray,
+        **options: object,
+    ) -> BoxRun:
+        """Integrate from the primitive deviations ``initial`` (laboratory frame, τ = 0) to
+        ``tau_end``, with the fields at ``outputs``: :func:`hydro.box_integrate.run` (its
+        options: ``rtol``, ``atol``, ``h0``, ``method``, ``progress``)."""
+        from .box_integrate import run  # the integrator imports this module
+
+        return run(self, initial, tau_end, outputs, **options)
 
     # --- diagnostics -------------------------------------------------------------------------
     def means(self, spectra: np.ndarray) -> np.ndarray:

@@ -201,6 +201,8 @@ EXAMPLE_CASES = [
          "n.png", ("generic model", "σ = 1")),
         ("shear_bands_2d", lambda m, out: m.plot(m.bands_run(quick=True), out / "s.png"),
          "s.png", GRANULAR),
+        ("shearing_box_2d", lambda m, out: m.plot(m.compare(quick=True), out / "x.png"),
+         "x.png", PAPER_POINT),
         ("generic_cubic_quintic",
          lambda m, out: m.plot(m.generic_runs(quick=True), out / "c.png"),
          "c.png", ("generic model", "β = 1.0", "γ = -1.0")),

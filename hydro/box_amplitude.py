@@ -1,0 +1,108 @@
+"""The TDGL's amplitude field and the shearing box's fields, both ways (eq:neutral, eq:A_bar).
+
+The hybrid TDGL's envelope Ā(ξ, ζ) (ξ, ζ = εx, εy, eq:long_scales_d) multiplies the layering
+mode: to leading order the primitive deviations are
+
+    (ν − ν0, u − εy, w, θ − θ0) = ε^{1/2} [Ā T φ̄ e^{iky} + c.c.],       k = εq,
+
+with φ̄ the unit right eigenvector of 𝓛0(0, k) (ν-component > 0) and T = diag(1, i, i, 1), as in
+:mod:`hydro.dns`. In two dimensions the envelope's ξ-structure puts the density wave on modes
+(k_x, k_y) with k_x ≠ 0, whose own layering eigenvector is not φ̄ (at k_x = 0.1k the frozen
+block's leading eigenvalue is already 10⁵ times σ_c: shear-driven, non-modal). So
+:func:`fields_from_amplitude` gives every Fourier mode of the density wave
+ε^{1/2}[Ā T_ν φ̄_ν e^{iky} + c.c.] the eigenvector of its own block on the layering branch
+(:func:`layering_modes`) — the slow manifold to linear order, no sound waves excited — and
+:func:`envelope` takes the layering component of every mode with the matching left
+eigenvector, keeps the carrier's band k_y ∈ (k/2, 3k/2) (no mean mode, no second harmonic)
+and removes the carrier. At k_x = 0 both reduce to φ̄, φ̃ of the 1D DNS
+(:meth:`hydro.dns.LayeringDNS.amplitude`; tests/hydro/test_shearing_box.py). The box must hold
+a whole number M ≥ 1 of carrier wavelengths, L_y = 2πM/k; Ā varies along ζ only on the modes
+|j| < M/2 the band keeps.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .dns import T_FACTORS, LayeringDNS
+from .shearing_box import ShearingBoxDNS
+
+
+def carrier(box: ShearingBoxDNS, q: float) -> LayeringDNS:
+    """The layering discretisation whose critical mode is the carrier k = εq of the box.
+
+    Raises:
+        ValueError: L_y does not hold a whole number of wavelengths 2π/(εq).
+    """
+    ly, ny = box.grid_.lengths[1], box.grid_.points[1]
+    wavelengths = ly * box.eps * q / (2.0 * np.pi)
+    count = round(wavelengths)
+    if count < 1 or abs(wavelengths - count) > 1e-9 * wavelengths:
+        msg = (
+            f"q = {q!r}: the box's L_y = {ly:.6g} holds {wavelengths:.6g} wavelengths "
+            "2π/(εq); it must hold a whole number"
+        )
+        raise ValueError(msg)
+    return LayeringDNS(box.flow, count, ny, q=q, dissipation=box.dissipation)
+
+
+def fields_from_amplitude(box: ShearingBoxDNS, amplitude: np.ndarray, q: float) -> dict:
+    """The primitive deviations of the envelope Ā (complex, on the box's grid, shape
+    (N_x, N_y)) on the carrier k = εq, on the slow manifold to linear order.
+
+    The density deviation is ε^{1/2}[Ā T_ν φ̄_ν e^{iky} + c.c.] (module docstring); each of its
+    Fourier modes k = (k_x, k_y) carries the eigenvector of the mode's block 𝓛0(k_x, k_y) on
+    the layering branch (:func:`layering_modes`), not φ̄ of k_x = 0: the envelope's
+    ξ-structure then starts without the sound waves that φ̄ would excite at k_x ≠ 0 (at
+    k_x = 0 the two are the same vector)."""
+    amplitude = np.asarray(amplitude, dtype=complex)
+    if amplitude.shape != tuple(box.grid_.points) or not np.all(np.isfinite(amplitude)):
+        msg = f"amplitude must be finite with shape {tuple(box.grid_.points)}"
+        raise ValueError(msg)
+    scale = _density_scale(box, q)
+    _, y = box.grid()
+    wave = np.sqrt(box.eps) * scale * amplitude * np.exp(1j * box.eps * q * y)
+    right, _ = layering_modes(box)
+    return box.primitive(box.grid_.forward(2.0 * wave.real) * right, 0.0)
+
+
+def envelope(box: ShearingBoxDNS, fields: dict[str, np.ndarray], q: float) -> np.ndarray:
+    """Ā(x, y) of laboratory-frame primitive deviations (each (N_x, N_y)) on the carrier
+    k = εq, at a time the box has been sheared by whole lengths (then the laboratory grid is
+    the sheared one): the layering component of every mode (the left eigenvector of
+    :func:`layering_modes`) in the carrier's band k_y ∈ (k/2, 3k/2), the carrier removed —
+    the inverse of :func:`fields_from_amplitude` to linear order."""
+    layer = carrier(box, q)
+    _, left = layering_modes(box)
+    density = np.einsum("axy,axy->xy", left, box.conservative(fields))
+    index_y = box.grid_.index_y[0]
+    band = (index_y > 0.5 * layer.critical_mode) & (index_y < 1.5 * layer.critical_mode)
+    nx = box.grid_.points[0]
+    full = np.zeros((nx, index_y.size), complex)
+    full[: nx // 2 + 1] = density * band
+    full[nx // 2 + 1 :] = np.conj(density[1 : (nx + 1) // 2][::-1][:, -index_y]) * band
+    _, y = box.grid()
+    analytic = np.fft.ifft2(full)
+    return analytic * np.exp(-1j * box.eps * q * y) / (np.sqrt(box.eps) * _density_scale(box, q))
+
+
+def layering_modes(box: ShearingBoxDNS) -> tuple[np.ndarray, np.ndarray]:
+    """The right and left eigenvectors of every mode's block 𝓛0(k_x, k_y)
+    (:meth:`ShearingBoxDNS.blocks` at zero strain, conservative variables) on the layering
+    branch — the eigenvalue of largest real part, as in :class:`~hydro.dns.LayeringDNS` —
+    the right one scaled to a unit density component, the left one to left·right = 1; zero
+    for the mean mode. Each of shape (4, N_x//2 + 1, N_y)."""
+    lam, vectors = np.linalg.eig(box.blocks(0.0))
+    branch = np.argmax(lam.real, axis=-1)[..., None, None]
+    right = np.take_along_axis(vectors, branch, axis=-1)[..., 0]
+    left = np.take_along_axis(np.linalg.inv(vectors), np.swapaxes(branch, -1, -2), axis=-2)
+    density = right[..., :1]
+    right, left = right / density, left[..., 0, :] * density
+    right[0, 0] = left[0, 0] = 0.0
+    return np.moveaxis(right, -1, 0), np.moveaxis(left, -1, 0)
+
+
+def _density_scale(box: ShearingBoxDNS, q: float) -> complex:
+    """T_ν φ̄_ν: the density component of the carrier's unit eigenvector (eq:neutral)."""
+    right, _ = carrier(box, q).eigenvectors
+    return T_FACTORS[0] * right[0]
