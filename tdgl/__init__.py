@@ -2,7 +2,7 @@
 
 :class:`LayeringTDGL` (eq:red_TDGL3_layer, eq:GL5_red) and :class:`HybridTDGL`
 (eq:hybrid_GL3_red, eq:hybrid_GL5_red) are py-pde PDEs; their ``solve`` registers the
-ETDRK4 solver under the name "etdrk4".
+spectral solver under the name "etdrk4".
 
 Three layers, each a sub-package that imports only the ones below it (and :mod:`coefficients`):
 
@@ -26,7 +26,7 @@ _EXPORTS = {
     "IllPosedError": "core.errors",
     "HybridTDGL": "core.hybrid",
     "LayeringTDGL": "core.layering",
-    "ETDRK4Solver": "core.solver",
+    "SpectralSolver": "core.solver",
     "solve": "core.solver",
     "WellPosedness": "core.wellposedness",
     "check_wellposed": "core.wellposedness",

@@ -48,4 +48,6 @@ def test_the_check_sees_a_violation(tmp_path: Path) -> None:
     """The parser resolves relative imports (so the check above can fail)."""
     path = ROOT / "tdgl" / "core" / "solver.py"
     names = imported(path)
-    assert "tdgl.core.etdrk4" in names and "tdgl.core.spectral.SpectralProblem" in names
+    assert (
+        "tdgl.core.stepping.Controller" in names and "tdgl.core.spectral.SpectralProblem" in names
+    )

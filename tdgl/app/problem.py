@@ -20,6 +20,7 @@ import pde
 from ..core.errors import IllPosedError
 from ..core.hybrid import HybridTDGL
 from ..core.layering import LayeringTDGL
+from ..core.stepping import SCHEMES
 from ..core.wellposedness import plan_hybrid
 from .reconstruct import Carrier, refinement
 from .resources import Estimate, estimate, frame_count
@@ -125,7 +126,8 @@ def resource_estimate(scene: Scene, carrier: Carrier | None) -> Estimate:
         factor = refinement(points[-1], zeta_length, carrier.q_c,
                             scene.output.points_per_wavelength)  # fmt: skip
         refined = float(math.prod(points)) * factor
-    return estimate(points, frames, refined, plots=scene.output.plots)
+    arrays = SCHEMES[scene.solver.method].arrays
+    return estimate(points, frames, refined, plots=scene.output.plots, scheme_arrays=arrays)
 
 
 def _coefficients(scene: Scene) -> tuple[Any, Carrier | None, list[str]]:

@@ -3,9 +3,10 @@
 A scene names its grid, its span and output interval, and its reconstruction; from those alone
 :func:`estimate` counts what the run will hold at once and write to disk:
 
-* the solver: the state in physical and Fourier space, the ETDRK4 stage arrays and, at most,
-  :data:`WEIGHT_CACHE` cached sets of six φ-weight arrays (:mod:`tdgl.core.etdrk4`) — about
-  :data:`SOLVER_ARRAYS` complex arrays of the grid's size;
+* the solver: the complex arrays of the grid's size its scheme holds at once, as the scheme
+  states them (``arrays`` of :data:`tdgl.core.stepping.SCHEMES`: state, stages, cached weights;
+  ETDRK4 112, ETD(3,5) 258, DOP853 21, Lawson DOP853 213), plus :data:`SOLVER_EXTRA` for
+  the adapter's copies;
 * the reconstructed ν(x, y) of the plots (the grid refined for ``output.points_per_wavelength``)
   and its image;
 * the frames: every ``time.interval`` one complex frame on disk (``run.h5``), and the output
@@ -28,10 +29,9 @@ import numpy as np
 
 from coefficients.validation import memory_limit
 
-WEIGHT_CACHE = 32
-"""Cached φ-weight sets of the ETDRK4 solver (each six complex arrays of the grid's size)."""
-SOLVER_ARRAYS = 6 * WEIGHT_CACHE + 24
-"""Complex grid-sized arrays the solver may hold at once: weights, stages, FFT temporaries."""
+SOLVER_EXTRA = 4
+"""Complex grid-sized arrays of the py-pde adapter beside the scheme's: the state, its copy at
+a stop, the error's state and the stored frame."""
 MAX_FRAMES = 1_000_000
 """The most frames one run may store."""
 COMPLEX = np.dtype(complex).itemsize
@@ -65,7 +65,12 @@ def frame_count(start: float, end: float, interval: float) -> float:
 
 
 def estimate(
-    points: tuple[int, ...], frames: float, refined_points: float, *, plots: bool = True
+    points: tuple[int, ...],
+    frames: float,
+    refined_points: float,
+    *,
+    plots: bool = True,
+    scheme_arrays: int,
 ) -> Estimate:
     """The memory and disk a run of this size needs.
 
@@ -74,9 +79,10 @@ def estimate(
         frames: the number of stored frames (:func:`frame_count`).
         refined_points: grid points of the reconstructed ν (0 if none is drawn).
         plots: whether the plots are drawn.
+        scheme_arrays: the complex grid-sized arrays the scheme holds at once.
     """
     n = math.prod(points)
-    solver = SOLVER_ARRAYS * COMPLEX * n
+    solver = (scheme_arrays + SOLVER_EXTRA) * COMPLEX * n
     times = FLOAT * frames
     plotting = (3 * FLOAT + 4) * refined_points + 4 * COMPLEX * n if plots else 0
     parts = {"solver arrays": solver, "output times": times, "plots and ν(x, y)": plotting}

@@ -306,7 +306,8 @@ def _segment(
     try:
         state, info = solve(problem.eq, state, (t, t_next), ret_info=True, **options)
     except (AmplitudeStop, BlowUpError) as err:
-        result.steps += _steps_done(problem)
+        result.steps += err.statistics.steps
+        skipped = err.statistics.skipped
         err = _locate_bound(problem, state, t, dt, err, result)
         state, t_next = err.state, float(err.t)
         bound, reason = problem.bound
@@ -321,7 +322,6 @@ def _segment(
         else:
             result.stop = f"blow-up at τ = {t_next:.6g}: {err}"
             result.blow_up = t_next
-        info = {"solver": problem.eq.diagnostics.get("solver", {})}
     else:
         if not info["controller"].get("successful", True):
             raise KeyboardInterrupt  # py-pde's controller caught Ctrl-C: discard the segment
@@ -332,7 +332,8 @@ def _segment(
         result.steps += steps
         result.arithmetic = str(info["solver"].get("arithmetic", result.arithmetic))
         dt_next = float(info["solver"]["dt_next"])
-    for item in info["solver"].get("skipped", []):
+        skipped = info["solver"]["skipped"]
+    for item in skipped:
         if item not in result.skipped:
             result.skipped.append(item)
     state = pde.ScalarField(state.grid, state.data, label="A", dtype=complex)
@@ -364,17 +365,15 @@ def _locate_bound(
     start, initial = (t, state) if err.before is None else err.before
     options = {**problem.options, "dt": min(dt, cap), "dt_max": cap}
     try:
-        solve(problem.eq, initial, (float(start), float(err.t)), **options)
-    except AmplitudeStop as closer:
-        return closer
-    finally:
-        result.steps += _steps_done(problem)
+        _, info = solve(problem.eq, initial, (float(start), float(err.t)), ret_info=True,
+                        **options)  # fmt: skip
+    except (AmplitudeStop, BlowUpError) as closer:
+        result.steps += closer.statistics.steps
+        if isinstance(closer, AmplitudeStop):
+            return closer
+        raise
+    result.steps += int(info["solver"]["steps"])
     return err
-
-
-def _steps_done(problem: Problem) -> int:
-    """Accepted steps of the problem's last solver call (one that raised included)."""
-    return int(problem.eq.diagnostics.get("solver", {}).get("steps", 0))
 
 
 def _breakdown(problem: Problem, data: np.ndarray, tau: float) -> dict[str, float]:

@@ -159,15 +159,16 @@ class Time:
 
 @dataclass(frozen=True)
 class Solver:
-    """Options of the solver (:class:`tdgl.core.solver.ETDRK4Solver`).
+    """Options of the solver (:class:`tdgl.core.solver.SpectralSolver`).
 
     Args:
         tolerance: local error tolerance.
         symbols: "spectral" or "stencil".
         amplitude_bound: max|Ā| at which the run is stopped as a blow-up.
         hybrid_tol: bound for dropping the ξ-terms (default 0.1·tolerance).
-        method: "etdrk4", or "dop853" (scipy's DOP853 on the same Fourier system: a check of
-            a run by an independent integrator).
+        method: the scheme, one of :data:`tdgl.core.stepping.SCHEMES`: "etdrk4" (the
+            default), "etd35" (fifth order) or "dop853" (explicit eighth order on the same
+            Fourier system: a check of a run by an independent integrator).
     """
 
     tolerance: float = 1e-6
@@ -258,8 +259,19 @@ _CHOICES = {
     "domain.unit": ("zeta", "critical_wavelength"),
     "initial.kind": ("noise", "plane_wave", "bump", "file"),
     "solver.symbols": ("spectral", "stencil"),
-    "solver.method": ("etdrk4", "dop853"),
 }
+
+
+def _choices(key: str) -> tuple[str, ...] | None:
+    """The values a text key may take (None: any); ``solver.method`` from the registry of
+    schemes (imported only then: the solver's import is not paid by every scene)."""
+    if key == "solver.method":
+        from tdgl.core.stepping import scheme_names
+
+        return scheme_names()
+    return _CHOICES.get(key)
+
+
 _POSITIVE = {
     "model.eps",
     "model.q",
@@ -409,8 +421,9 @@ def _value(key: str, value: Any, default: Any) -> Any:
         return value
     if isinstance(default, str):
         value = _text(key, value)
-        if key in _CHOICES and value not in _CHOICES[key]:
-            msg = f"{key} = {value!r} is not one of {', '.join(map(repr, _CHOICES[key]))}"
+        choices = _choices(key)
+        if choices is not None and value not in choices:
+            msg = f"{key} = {value!r} is not one of {', '.join(map(repr, choices))}"
             raise SceneError(msg)
         return value
     kind = int if isinstance(default, int) else float

@@ -7,7 +7,6 @@ Both equations are ∂τA = σA + d1(τ)∂ξ²A + d2(τ)∂ξ∂ζA + d∂ζ²A
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -18,6 +17,8 @@ from pde import CartesianGrid, PDEBase, ScalarField
 from coefficients.validation import complex_scalar
 
 from . import operators
+from .solver import SpectralSolver
+from .timespan import check_dt, check_t_range
 
 if TYPE_CHECKING:
     from pde.backends.base import BackendBase
@@ -241,12 +242,11 @@ class TDGLBase(PDEBase):
         ``t_range`` finite with end > start, ``dt`` (if given) finite and > 0; a ``dt``
         longer than the span is shortened to the span (py-pde's controller would otherwise
         take no step at all and report success). The linear rate |σ| + |d| k_max² on the grid
-        must be representable. The ETDRK4 solver receives ``t_range`` as ``t_span`` (it
-        decides well-posedness and the ξ-term drop time over the whole run); other solvers
-        are unaffected.
+        must be representable. The spectral solver (``"etdrk4"``, registered with py-pde when
+        this module is imported) receives ``t_range`` as ``t_span`` (it decides
+        well-posedness and the ξ-term drop time over the whole run); other solvers are
+        unaffected.
         """
-        from .solver import ETDRK4Solver
-
         self.check_state(state)
         if not np.all(np.isfinite(state.data)):
             bad = int(np.count_nonzero(~np.isfinite(state.data)))
@@ -256,10 +256,10 @@ class TDGLBase(PDEBase):
         if dt is not None:
             dt = min(check_dt(dt), t_end - t_start)
         self._check_representable(state)
-        is_etdrk4 = solver == ETDRK4Solver.name or (
-            isinstance(solver, type) and issubclass(solver, ETDRK4Solver)
+        ours = solver == SpectralSolver.name or (
+            isinstance(solver, type) and issubclass(solver, SpectralSolver)
         )
-        if is_etdrk4:
+        if ours:
             kwargs.setdefault("t_span", (t_start, t_end))
         return super().solve(state, (t_start, t_end), dt, tracker, solver=solver, **kwargs)
 
@@ -275,32 +275,6 @@ class TDGLBase(PDEBase):
                 "the coefficients or the resolution are out of any useful range"
             )
             raise ValueError(msg)
-
-
-def check_t_range(t_range: Any) -> tuple[float, float]:
-    """(t_start, t_end) of a py-pde ``t_range`` (a number means (0, t_end)), checked.
-
-    Raises:
-        ValueError: unless both are finite numbers with t_end > t_start.
-    """
-    try:
-        t_start, t_end = (0.0, t_range) if np.ndim(t_range) == 0 else tuple(t_range)
-        t_start, t_end = float(t_start), float(t_end)
-    except (TypeError, ValueError):
-        msg = f"t_range = {t_range!r} must be t_end or (t_start, t_end), finite numbers"
-        raise ValueError(msg) from None
-    if not (np.isfinite(t_start) and np.isfinite(t_end) and t_end > t_start):
-        msg = f"t_range = {t_range!r} must be finite with t_end > t_start"
-        raise ValueError(msg)
-    return t_start, t_end
-
-
-def check_dt(dt: Any) -> float:
-    """A time step: a finite number > 0."""
-    if isinstance(dt, bool) or not isinstance(dt, numbers.Real) or not np.isfinite(dt) or dt <= 0:
-        msg = f"dt = {dt!r} must be a finite number > 0"
-        raise ValueError(msg)
-    return float(dt)
 
 
 def _fmt(value: complex) -> str:

@@ -12,6 +12,8 @@ class BlowUpError(RuntimeError):
         t: the time reached (of the last valid state).
         state: the last valid field (finite everywhere), or its data array.
         cause: a short sentence naming the term held responsible.
+        statistics: what the run's steps did up to here (a
+            :class:`~tdgl.core.stepping.StepStatistics`, set by the solver; None before).
     """
 
     def __init__(self, message: str, *, t: float, state: Any, cause: str):
@@ -19,6 +21,7 @@ class BlowUpError(RuntimeError):
         self.t = t
         self.state = state
         self.cause = cause
+        self.statistics: Any = None
 
 
 class IllPosedError(ValueError):
@@ -49,6 +52,8 @@ class AmplitudeStop(Exception):
         bound: the stop amplitude.
         before: (t, state) of the last accepted state within the bound, the start of the step
             that crossed it (None if unknown): a caller can locate the crossing from there.
+        statistics: what the run's steps did up to here (a
+            :class:`~tdgl.core.stepping.StepStatistics`, set by the solver; None before).
     """
 
     def __init__(
@@ -67,3 +72,4 @@ class AmplitudeStop(Exception):
         self.amplitude = amplitude
         self.bound = bound
         self.before = before
+        self.statistics: Any = None

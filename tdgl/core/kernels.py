@@ -429,3 +429,37 @@ def flat(x: np.ndarray) -> np.ndarray:
     if not x.flags.c_contiguous:
         raise ValueError(_NOT_CONTIGUOUS)
     return x.reshape(-1)
+
+
+@numba.njit(cache=True, nogil=True)
+def combination_kernel(ws, xs, out):  # pragma: no cover - compiled
+    """out = Σ_j ws[j]·xs[j] (element-wise), the weights in the layout of the stage kernels
+    (:func:`_layout`), the arrays 2D (rows, last axis), ``ws`` and ``xs`` tuples of equal
+    length, ``out`` none of the ``xs``: a stage or update of an exponential Runge–Kutta scheme
+    with any number of terms (:mod:`tdgl.core.stepping.etd35`), one pass over memory per term
+    on a row that stays in cache."""
+    rows, cols = out.shape
+    m = len(xs)
+    weight_rows = ws[0].shape[0]
+    for k in range(rows):
+        r, wr, mirrored = _layout(weight_rows, rows, k)
+        o = out[r]
+        for j in range(m):
+            w, x = ws[j][wr], xs[j][r]
+            if j == 0:
+                o[0] = w[0] * x[0]
+            else:
+                o[0] += w[0] * x[0]
+            if mirrored:
+                if j == 0:
+                    for c in range(1, cols):
+                        o[c] = w[cols - c] * x[c]
+                else:
+                    for c in range(1, cols):
+                        o[c] += w[cols - c] * x[c]
+            elif j == 0:
+                for c in range(1, cols):
+                    o[c] = w[c] * x[c]
+            else:
+                for c in range(1, cols):
+                    o[c] += w[c] * x[c]

@@ -1,13 +1,15 @@
-"""The ETDRK4 solver as a py-pde solver (name "etdrk4") and a plain entry point :func:`solve`.
+"""The spectral solver as a py-pde solver (name "etdrk4") and a plain entry point :func:`solve`.
 
 ``eq.solve(state, t_range=T, solver="etdrk4", tolerance=1e-8)`` works like py-pde's own
-solvers: the controller drives the stepper between tracker interrupts, so trackers and
-storage behave as usual. The stepper is scipy.fft with fused numba kernels
-(:mod:`tdgl.core.kernels`, cached on disk) and updates ``state.data`` in place. What the run
-did and skipped is recorded in ``solver.info``; ``info["dt_next"]`` is the step the controller
-would try next, so a run cut into segments continues with it (pass it as ``dt`` together with
-``adaptive=True``) and takes the steps of one call over the span. Constant d1, d2 (sampled over
-the span) are folded into the constant operator once.
+solvers: py-pde's controller drives the stepper between tracker interrupts, so trackers and
+storage behave as usual. The stepper advances the Fourier-space system of the equation with a
+registered scheme (``method``, :mod:`tdgl.core.stepping`; "etdrk4" by default, whence the
+registered name) under the one step-size controller, and updates ``state.data`` in place.
+What the run did is counted in :attr:`SpectralSolver.statistics` (typed) and copied into
+``solver.info`` (py-pde's dictionary, with what was skipped); ``info["dt_next"]`` is the step
+the controller would try next, so a run cut into segments continues with it (pass it as ``dt``
+together with ``adaptive=True``) and takes the steps of one call over the span. Constant d1, d2
+(sampled over the span) are folded into the constant operator once.
 """
 
 from __future__ import annotations
@@ -19,26 +21,24 @@ from typing import Any
 import numpy as np
 from pde import ScalarField
 from pde.solvers.base import SolverBase
-from pde.tools.math import OnlineStatistics
 
-from . import operators
-from .base import check_t_range
-from .dop853 import DOP853Stepper
+from . import operators, transforms
 from .errors import AmplitudeStop, BlowUpError, IllPosedError
-from .etdrk4 import ETDRK4, StepControl, blow_up_cause
 from .spectral import SpectralProblem, constant_hybrid_coefficients, real_coefficients
+from .stepping import DEFAULT, Controller, StepControl, StepStatistics, scheme
+from .stepping.causes import BlowUpCause
+from .timespan import check_t_range
 from .wellposedness import HybridPlan, plan_hybrid
 
 ARITHMETIC = ("auto", "complex")
 """Values of the ``arithmetic`` option."""
-METHODS = ("etdrk4", "dop853")
-"""Values of the ``method`` option."""
 
 
-class ETDRK4Solver(SolverBase):
-    """Pseudo-spectral fourth-order exponential integrator for the TDGL equations.
+class SpectralSolver(SolverBase):
+    """Pseudo-spectral solver of the TDGL equations: a registered scheme on the Fourier system.
 
-    See the design note in :mod:`tdgl.core.etdrk4`. Only periodic TDGL equations
+    See :mod:`tdgl.core.stepping` (the schemes and the controller) and
+    :mod:`tdgl.core.spectral` (the system). Only periodic TDGL equations
     (:class:`~tdgl.LayeringTDGL`, :class:`~tdgl.HybridTDGL`) are supported.
     """
 
@@ -62,13 +62,14 @@ class ETDRK4Solver(SolverBase):
         allow_illposed: bool = False,
         max_steps: int = 1_000_000,
         arithmetic: str = "auto",
-        method: str = "etdrk4",
+        method: str = DEFAULT,
+        fft_workers: int = 1,
         t_span: Any = None,
     ):
         """
         Args:
             pde: the TDGL equation.
-            backend: ignored (the solver uses scipy.fft and its own numba kernels); accepted
+            backend: ignored (the solver uses its FFTs and its own numba kernels); accepted
                 for py-pde.
             adaptive: error-controlled steps; ``None`` means adaptive unless ``dt`` is given.
             tolerance: local error tolerance of the adaptive control.
@@ -88,10 +89,13 @@ class ETDRK4Solver(SolverBase):
             arithmetic: "auto" steps in real arithmetic (real FFTs, an exactly real result)
                 when every coefficient and the state are real, else complex; "complex"
                 always uses complex FFTs. ``info["arithmetic"]`` says which ran.
-            method: "etdrk4", or "dop853": scipy's explicit DOP853 on the same Fourier system
-                (:mod:`tdgl.core.dop853`; adaptive only), an independent integrator to check
-                a result with, and the faster one on coarse grids at tight tolerances (there
-                is no automatic choice: docs/benchmarks.md). ``info["method"]`` says which ran.
+            method: the scheme, a name of :data:`tdgl.core.stepping.SCHEMES`: "etdrk4"
+                (Cox–Matthews, the default), "etd35" (Whalen–Brio–Moloney, fifth order) or
+                "dop853" (explicit, adaptive only: an independent integrator of the same
+                system; docs/benchmarks.md says where each is faster). ``info["method"]``
+                says which ran.
+            fft_workers: threads of the FFTs (1: single-threaded, like py-pde's numba
+                solvers; 2 on a two-core machine: docs/benchmarks.md).
             t_span: the span of the run (passed automatically by ``eq.solve``); without
                 it, the well-posedness check is done per segment and the automatic drop
                 rule is off.
@@ -113,11 +117,10 @@ class ETDRK4Solver(SolverBase):
         if arithmetic not in ARITHMETIC:
             msg = f"arithmetic must be one of {ARITHMETIC}, got {arithmetic!r}"
             raise ValueError(msg)
-        if method not in METHODS:
-            msg = f"method must be one of {METHODS}, got {method!r}"
-            raise ValueError(msg)
+        self.scheme = scheme(method)
         self.arithmetic = arithmetic
         self.method = method
+        self.fft_workers = transforms.check_workers(fft_workers)
         self.adaptive = adaptive
         self.symbols = operators.check_symbol_kind(symbols)
         self.control = StepControl(
@@ -132,6 +135,8 @@ class ETDRK4Solver(SolverBase):
         self.hybrid_tol = 0.1 * tolerance if hybrid_tol is None else hybrid_tol
         self.hybrid_cutoff = hybrid_cutoff
         self.t_span = check_t_range(t_span) if t_span is not None else None
+        self.statistics = StepStatistics()
+        """what the steps of the last stepper did (typed; copied into ``info``)"""
 
     def make_stepper(self, state: ScalarField, dt: float | None = None) -> Any:
         """Create the stepping function ``stepper(state, t_start, t_end) -> t``.
@@ -149,22 +154,20 @@ class ETDRK4Solver(SolverBase):
         if dt is None:
             dt = self.dt_default
         self.control = dataclasses.replace(self.control, adaptive=adaptive)
+        self.statistics = StepStatistics()
         self.info.update(
             dt=float(dt),
-            steps=0,
             dt_adaptive=adaptive,
             stochastic=False,
-            backend="scipy.fft + numba kernels",
+            backend=f"{transforms.backend_name()} FFTs + numba kernels",
             symbols=self.symbols,
-            method="ETDRK4 (Cox–Matthews), step-mean integrating factor",
+            method=self.scheme.description,
             tolerance=self.control.tolerance,
-            skipped=[],
+            **self.statistics.as_info(),
         )
-        if self.method == "dop853" and not adaptive:
-            msg = f"method 'dop853' is adaptive only: got a fixed step dt = {dt!r}"
+        if self.scheme.adaptive_only and not adaptive:
+            msg = f"method {self.method!r} is adaptive only: got a fixed step dt = {dt!r}"
             raise ValueError(msg)
-        if adaptive:
-            self.info["dt_statistics"] = OnlineStatistics()
         if eq.quintic == 0:
             self.info["skipped"].append("quintic term (εγ = 0)")
         if eq.d.real < 0:
@@ -177,13 +180,13 @@ class ETDRK4Solver(SolverBase):
 
 
 class _Runner:
-    """The state of one stepping function: integrators, the hybrid plan, the next step size."""
+    """The state of one stepping function: controllers, the hybrid plan, the next step size."""
 
-    def __init__(self, solver: ETDRK4Solver, state: ScalarField):
+    def __init__(self, solver: SpectralSolver, state: ScalarField):
         self.solver = solver
         self.grid = state.grid
         self.dt = solver.info["dt"]
-        self.integrators: dict[tuple[bool, bool], ETDRK4 | DOP853Stepper] = {}
+        self.controllers: dict[tuple[bool, bool], tuple[Controller, BlowUpCause]] = {}
         self.real_coefficients: bool | None = None
         self.plan: HybridPlan | None = None
 
@@ -231,14 +234,16 @@ class _Runner:
             )
         return self.real_coefficients
 
-    def _integrator(
+    def _controller(
         self, plan: HybridPlan, reduced: bool, real: bool, t_start: float, t_end: float
-    ) -> ETDRK4 | DOP853Stepper:
-        """The integrator of a (reduced or full, real or complex) state, of the ``method``."""
+    ) -> tuple[Controller, BlowUpCause]:
+        """The controller of a (reduced or full, real or complex) state, of the ``method``."""
         solver = self.solver
         shape = self.grid.shape[-1:] if reduced else self.grid.shape
         spacing = self.grid.discretization[-1:] if reduced else self.grid.discretization
-        problem = SpectralProblem(solver.pde, shape, spacing, solver.symbols, real=real)
+        problem = SpectralProblem(
+            solver.pde, shape, spacing, solver.symbols, real=real, workers=solver.fft_workers
+        )
         drop = -math.inf if reduced else plan.drop_time
         if not reduced and problem.has_hybrid_terms and drop == math.inf:
             constants = constant_hybrid_coefficients(solver.pde, plan_span(solver, t_start, t_end))
@@ -253,14 +258,10 @@ class _Runner:
             solver.info["skipped"].append(
                 "ξ-direction: state has no ξ-variation, advanced as 1D (d1, d2 do not act)"
             )
-
-        def cause() -> str:
-            return blow_up_cause(solver.pde)
-
-        if solver.method == "dop853":
-            solver.info["method"] = DOP853Stepper.description
-            return DOP853Stepper(problem, solver.control, solver.info, drop, cause)
-        return ETDRK4(problem, solver.control, solver.info, drop, cause)
+        stats = solver.statistics
+        cause = BlowUpCause(solver.pde, problem, drop)
+        stepper = solver.scheme(problem, solver.control, stats, drop)
+        return Controller(stepper, solver.control, stats, cause), cause
 
     def step(self, state: ScalarField, t_start: float, t_end: float) -> float:
         """Advance ``state`` (in place) from t_start to t_end and return the time reached."""
@@ -269,9 +270,9 @@ class _Runner:
         reduced = data.ndim == 2 and bool(np.all(data == data[:1]))
         real = self._real_coefficients(plan, t_start, t_end) and not np.any(data.imag)
         key = (reduced, real)
-        if key not in self.integrators:
-            self.integrators[key] = self._integrator(plan, reduced, real, t_start, t_end)
-        integrator = self.integrators[key]
+        if key not in self.controllers:
+            self.controllers[key] = self._controller(plan, reduced, real, t_start, t_end)
+        controller, cause = self.controllers[key]
         solver.info["arithmetic"] = (
             "real (real coefficients and state: real-to-complex FFTs, Im A = 0 exactly)"
             if real
@@ -280,8 +281,11 @@ class _Runner:
         u = data[0] if reduced else data
         if real:
             u = np.ascontiguousarray(u.real)
+        cause.started(t_start)
+        problem = controller.scheme.problem
+        transforms = problem.transforms
         try:
-            u, t, self.dt = integrator.advance(u, t_start, t_end, self.dt)
+            u, t, self.dt = controller.advance(u, t_start, t_end, self.dt)
         except (BlowUpError, AmplitudeStop) as err:
             if getattr(err, "before", None) is not None:
                 t_before, before = err.before
@@ -289,15 +293,19 @@ class _Runner:
                 err.before[1].data[...] = before
             data[...] = err.state
             err.state = state.copy(label="last valid state")
+            err.statistics = solver.statistics
             solver.info["stop_reason"] = str(err)
             raise
+        finally:
+            solver.statistics.transforms += problem.transforms - transforms
+            solver.info.update(solver.statistics.as_info())
         data[...] = u
         solver.info["dt"] = min(self.dt, t_end - t_start) if solver.control.adaptive else self.dt
         solver.info["dt_next"] = self.dt
         return t
 
 
-def plan_span(solver: ETDRK4Solver, t_start: float, t_end: float) -> tuple[float, float]:
+def plan_span(solver: SpectralSolver, t_start: float, t_end: float) -> tuple[float, float]:
     """The span of the run: the one passed by ``eq.solve``, else this segment."""
     return solver.t_span or (t_start, t_end)
 
@@ -313,7 +321,7 @@ def solve(
     ret_info: bool = False,
     **options: Any,
 ) -> Any:
-    """Solve a TDGL equation with the ETDRK4 solver (plain entry point for scripts).
+    """Solve a TDGL equation with the spectral solver (plain entry point for scripts).
 
     Args:
         eq: the equation (:class:`~tdgl.LayeringTDGL` or :class:`~tdgl.HybridTDGL`).
@@ -323,7 +331,7 @@ def solve(
         tolerance: local error tolerance of the adaptive control.
         tracker: py-pde trackers (none by default).
         ret_info: also return the diagnostics dictionary.
-        **options: further :class:`ETDRK4Solver` options (symbols, amplitude_bound, ...).
+        **options: further :class:`SpectralSolver` options (method, symbols, ...).
 
     Returns:
         The final field, and with ``ret_info`` also the diagnostics.
@@ -333,7 +341,7 @@ def solve(
         t_range,
         dt=dt,
         tracker=tracker,
-        solver=ETDRK4Solver,
+        solver=SpectralSolver,
         ret_info=ret_info,
         tolerance=tolerance,
         **options,

@@ -4,7 +4,7 @@ In Fourier space eq:red_TDGL3_layer, eq:GL5_red, eq:hybrid_GL3_red and eq:hybrid
 ``∂τ Â = L(τ) Â + N̂(A)`` with the diagonal, complex linear part
 ``L(τ) = σ + d s_ζζ + d1(τ) s_ξξ + d2(τ) s_ξζ`` (``s`` the Fourier symbols of the derivatives,
 :mod:`tdgl.core.operators`) and ``N(A) = βA|A|² + εγA|A|⁴`` evaluated pseudo-spectrally (scipy
-FFT, no dealiasing).
+FFTs of :mod:`tdgl.core.transforms`, no dealiasing).
 
 *Real arithmetic.* When every coefficient is real and the state is real, the exact solution is
 real; complex FFTs would put round-off into Im A, which the real Ginzburg–Landau dynamics
@@ -20,35 +20,10 @@ import math
 from typing import Any
 
 import numpy as np
-from scipy import fft
 
 from . import kernels, operators
+from .transforms import Transforms
 from .wellposedness import check_grid, evaluate
-
-FFT_WORKERS = 1
-"""Threads of scipy.fft (1: single-threaded, like py-pde's numba solvers; -1: all cores)."""
-
-
-def fftn(x: np.ndarray, axes: tuple[int, ...], overwrite: bool = False) -> np.ndarray:
-    """Forward FFT over ``axes`` (scipy.fft, :data:`FFT_WORKERS` threads)."""
-    return fft.fftn(x, axes=axes, workers=FFT_WORKERS, overwrite_x=overwrite)
-
-
-def ifftn(x: np.ndarray, axes: tuple[int, ...], overwrite: bool = False) -> np.ndarray:
-    """Inverse FFT over ``axes`` (scipy.fft, :data:`FFT_WORKERS` threads)."""
-    return fft.ifftn(x, axes=axes, workers=FFT_WORKERS, overwrite_x=overwrite)
-
-
-def rfftn(x: np.ndarray, axes: tuple[int, ...], overwrite: bool = False) -> np.ndarray:
-    """Real-to-complex forward FFT over ``axes`` (the half spectrum of the last axis)."""
-    return fft.rfftn(x, axes=axes, workers=FFT_WORKERS, overwrite_x=overwrite)
-
-
-def irfftn(
-    x: np.ndarray, shape: tuple[int, ...], axes: tuple[int, ...], overwrite: bool = False
-) -> np.ndarray:
-    """Inverse of :func:`rfftn` for real data of ``shape``."""
-    return fft.irfftn(x, s=shape, axes=axes, workers=FFT_WORKERS, overwrite_x=overwrite)
 
 
 class SpectralProblem:
@@ -61,6 +36,7 @@ class SpectralProblem:
         symbols: "spectral" (exact derivatives) or "stencil" (py-pde's stencils).
         real: step real fields with real FFTs (needs real coefficients, see
             :func:`real_coefficients`).
+        workers: threads of the FFTs.
     """
 
     def __init__(
@@ -70,9 +46,11 @@ class SpectralProblem:
         spacing: tuple[float, ...],
         symbols: operators.SymbolKind,
         real: bool = False,
+        workers: int = 1,
     ):
         self.shape = shape
         self.real = real
+        self.fft = Transforms(shape, real, workers)
         self.dtype = float if real else complex
         self.axes = tuple(range(len(shape)))
         kz = operators.wavenumbers(shape[-1], spacing[-1])
@@ -100,15 +78,16 @@ class SpectralProblem:
 
     def forward(self, u: np.ndarray, overwrite: bool = False) -> np.ndarray:
         """Â of the physical field u (real FFT in real mode)."""
-        if self.real:
-            return rfftn(u, self.axes, overwrite)
-        return fftn(u, self.axes, overwrite)
+        return self.fft.forward(u, overwrite)
 
     def backward(self, uh: np.ndarray, overwrite: bool = False) -> np.ndarray:
         """The physical field of Â (real in real mode)."""
-        if self.real:
-            return irfftn(uh, self.shape, self.axes, overwrite)
-        return ifftn(uh, self.axes, overwrite)
+        return self.fft.backward(uh, overwrite)
+
+    @property
+    def transforms(self) -> int:
+        """int: FFTs done so far (forward and inverse)"""
+        return self.fft.count
 
     def fold_constant_hybrid(self, d1: complex, d2: complex) -> None:
         """Step constant d1, d2 as part of the constant operator L0 (no per-step work).

@@ -13,7 +13,7 @@ import pde
 import pytest
 
 import tdgl
-import tdgl.core.etdrk4
+import tdgl.core.stepping.controller
 from coefficients import GranularShear
 from tdgl.app import cli, run
 from tdgl.app.runfile import RunFile
@@ -134,7 +134,7 @@ def interrupt_on_append(monkeypatch, at, hard):
 
 def interrupt_while_stepping(monkeypatch, at):
     """A real SIGINT inside the ``at``-th solver call (py-pde's controller catches it)."""
-    original = tdgl.core.etdrk4.ETDRK4.advance
+    original = tdgl.core.stepping.controller.Controller.advance
     calls = []
 
     def advance(self, *args):
@@ -143,7 +143,7 @@ def interrupt_while_stepping(monkeypatch, at):
             signal.raise_signal(signal.SIGINT)
         return original(self, *args)
 
-    monkeypatch.setattr(tdgl.core.etdrk4.ETDRK4, "advance", advance)
+    monkeypatch.setattr(tdgl.core.stepping.controller.Controller, "advance", advance)
 
 
 @pytest.mark.parametrize("how", ["sigint-write", "mid-write", "sigint-step"])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pde
@@ -10,7 +11,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import tdgl
-from tdgl.core.dop853 import stability_radius, stable_step
+from tdgl.core.stepping import scheme_names
+from tdgl.core.stepping.dop853 import stability_radius, stable_step
 
 
 def uniform_1d(a0: complex, n: int = 16, length: float = 10.0) -> pde.ScalarField:
@@ -124,9 +126,9 @@ def test_stop_amplitude_ends_with_the_state_beyond_it():
 
 def test_bad_method_and_fixed_steps_are_refused():
     eq = tdgl.LayeringTDGL(1.0, 0.1, -1.0)
-    with pytest.raises(
-        ValueError, match=r"method must be one of \('etdrk4', 'dop853'\), got 'rk4'"
-    ):
+    names = scheme_names()  # the registry grew by "etd35" in issue 21
+    assert names[:2] == ("etdrk4", "dop853")
+    with pytest.raises(ValueError, match=re.escape(f"method must be one of {names}, got 'rk4'")):
         tdgl.solve(eq, uniform_1d(0.1), 1.0, method="rk4")
     with pytest.raises(ValueError, match="method 'dop853' is adaptive only: got a fixed step"):
         tdgl.solve(eq, uniform_1d(0.1), 1.0, dt=0.1, method="dop853")

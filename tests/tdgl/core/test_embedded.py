@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
-from tdgl.core.etdrk4 import ETDRK4, StepControl
 from tdgl.core.spectral import SpectralProblem
+from tdgl.core.stepping import StepControl, integrator
 
 from .test_etdrk4 import _order_problem
 
@@ -24,18 +24,18 @@ SUBSTEPS = 16
 
 def _integrator(eq, grid, adaptive):
     problem = SpectralProblem(eq, grid.shape, grid.discretization, "spectral")
-    return ETDRK4(problem, StepControl(adaptive=adaptive), {}, math.inf, lambda: "")
+    return integrator("etdrk4", problem, StepControl(adaptive=adaptive), math.inf)
 
 
 def test_embedded_estimate_and_local_error_orders():
     eq, state = _order_problem()
-    stepper = _integrator(eq, state.grid, adaptive=True)
+    stepper = _integrator(eq, state.grid, adaptive=True).scheme
     fine = _integrator(eq, state.grid, adaptive=False)
-    p = stepper.problem
     u = state.data
     estimates, errors = [], []
     for h in STEPS:
-        trial = stepper.trial(p.forward(u), p.nonlinear(u), T0, h)
+        stepper.start(u, T0)
+        trial = stepper.trial(T0, h)
         reference, _, _ = fine.advance(u, T0, T0 + h, h / SUBSTEPS)
         estimates.append(trial.error)
         errors.append(np.abs(trial.u - reference).max())

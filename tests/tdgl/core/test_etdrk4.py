@@ -108,15 +108,15 @@ def test_weights_match_high_precision_in_every_layout(shape):
     layout rule of :mod:`tdgl.core.kernels`: one row shared by all rows (no ξ-terms), rows
     0…n//2 of a point-symmetric operator (row r > n//2 reads row n − r at column −c), one row
     per row (real arithmetic, half spectrum)."""
-    from tdgl.core.etdrk4 import ETDRK4, StepControl
     from tdgl.core.spectral import SpectralProblem
+    from tdgl.core.stepping import StepControl, integrator
 
     eq = tdgl.HybridTDGL(0.3 + 0.2j, 1.0, -1.0, d1=lambda t: 0.5 + 0 * t, d2=lambda t: 0 * t)
     h, means = 0.1, (0.7 - 0.1j, 0.4)
     n = shape[0]
     for real, layout in ((False, "shared"), (False, "point"), (True, "full")):
         problem = SpectralProblem(eq, shape, (0.5, 0.4), "spectral", real=real)
-        stepper = ETDRK4(problem, StepControl(), {}, -math.inf, lambda: "")
+        stepper = integrator("etdrk4", problem, StepControl(), -math.inf).scheme
         if layout == "shared":
             weights, linear = stepper._weights(h), problem.linear0
         else:

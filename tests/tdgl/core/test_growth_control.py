@@ -17,8 +17,8 @@ import pde
 from scipy.integrate import solve_ivp
 
 import tdgl
-from tdgl.core.etdrk4 import ETDRK4, StepControl
 from tdgl.core.spectral import SpectralProblem
+from tdgl.core.stepping import StepControl, integrator
 
 LENGTH, POINTS, T_END = 60.0, 128, 12.0
 SIGMA, D, BETA, QUINTIC = 1.0, 1.0, 1.0, -1.0
@@ -79,12 +79,12 @@ def test_estimate_bounds_the_error_of_a_large_growth_step():
     start = _reference(a0, t0)
     exact = _reference(a0, t0 + h)
     problem = SpectralProblem(_eq(), grid.shape, grid.discretization, "spectral")
-    stepper = ETDRK4(problem, StepControl(), {}, math.inf, lambda: "")
+    stepper = integrator("etdrk4", problem, StepControl(), math.inf).scheme
     u = start.astype(complex)
-    uh, nu = problem.forward(u), problem.nonlinear(u)
-    blind = stepper.trial(uh, nu, t0, h)
+    stepper.start(u, t0)
+    blind = stepper.trial(t0, h)
     error = np.abs(blind.u - exact).max()
     stepper._history = (t0 - h, problem.nonlinear(prev))
-    seen = stepper.trial(uh, nu, t0, h)
+    seen = stepper.trial(t0, h)
     assert np.abs(seen.u - blind.u).max() == 0  # the step itself is unchanged
     assert seen.error >= error > 10 * blind.error, (seen.error, error, blind.error)
