@@ -102,17 +102,18 @@ def worker_scene(tolerance: float) -> Any:
 
 
 def record_solvers() -> list[Any]:
-    """Every ETDRK4Solver made from now on, to read its step counters after the segment."""
-    from tdgl.core.solver import ETDRK4Solver
+    """Every spectral solver made from now on, to read its step counters after the segment."""
+    from tdgl.core import solver as module
 
+    cls = getattr(module, "SpectralSolver", None) or module.ETDRK4Solver  # older trees' name
     made: list[Any] = []
-    original = ETDRK4Solver.__init__
+    original = cls.__init__
 
     def init(self: Any, *args: Any, **kwargs: Any) -> None:
         original(self, *args, **kwargs)
         made.append(self)
 
-    ETDRK4Solver.__init__ = init  # type: ignore[method-assign]
+    cls.__init__ = init  # type: ignore[method-assign]
     return made
 
 

@@ -30,8 +30,8 @@ import numpy as np
 import pde
 
 import tdgl
-from tdgl.core.dop853 import stable_step
 from tdgl.core.spectral import SpectralProblem
+from tdgl.core.stepping.dop853 import stable_step
 
 from .report import machine, output_dir
 
@@ -39,6 +39,8 @@ TOLERANCES = (1e-4, 1e-6, 1e-8)
 REFERENCE_TOLERANCE = 1e-12
 D1, D2 = 0.8, 0.3
 """The constant ξ-coefficients of scene (c)."""
+METHODS = ("etdrk4", "dop853", "etd35", "lawson8")
+"""The schemes compared (the registry's, :mod:`tdgl.core.stepping`)."""
 BUDGET = 25.0
 """Seconds: a method whose run at one tolerance took longer is not run at tighter ones."""
 
@@ -89,8 +91,8 @@ def time_at(points: list[tuple[float, float]], error: float) -> float | None:
 
 
 def bench(label: str, eq: Any, state: pde.ScalarField, t_end: float, log) -> dict[str, Any]:
-    """Both methods at every tolerance on one scene and grid."""
-    for method in ("etdrk4", "dop853"):  # compile and warm
+    """Every method at every tolerance on one scene and grid."""
+    for method in METHODS:  # compile and warm
         tdgl.solve(eq, state, 0.05 * t_end, tolerance=1e-6, method=method)
     ref = tdgl.solve(eq, state, t_end, tolerance=REFERENCE_TOLERANCE).data
     check = tdgl.solve(eq, state, t_end, tolerance=REFERENCE_TOLERANCE, method="dop853").data
@@ -105,7 +107,7 @@ def bench(label: str, eq: Any, state: pde.ScalarField, t_end: float, log) -> dic
         "runs": [],
     }
     log(f"{label}: references agree to {row['reference_check']:.1e}")
-    for method in ("etdrk4", "dop853"):
+    for method in METHODS:
         for tol in TOLERANCES:
             wall, data, steps = timed(eq, state, t_end, method, tol)
             run = {"method": method, "tol": tol, "s": wall, "steps": steps}
@@ -117,18 +119,16 @@ def bench(label: str, eq: Any, state: pde.ScalarField, t_end: float, log) -> dic
     return row
 
 
-def equal_error(row: dict[str, Any]) -> list[tuple[float, float | None, float | None]]:
-    """(error, ETDRK4 time, DOP853 time) at the errors both methods span."""
-    pts = {
-        m: [(r["error"], r["s"]) for r in row["runs"] if r["method"] == m]
-        for m in ("etdrk4", "dop853")
-    }
-    return [(e, time_at(pts["etdrk4"], e), time_at(pts["dop853"], e)) for e in (1e-5, 1e-7)]
+def equal_error(row: dict[str, Any]) -> list[tuple[float, list[float | None]]]:
+    """(error, the time of each of :data:`METHODS`) at 1e-5 and 1e-7 (None where a method's
+    runs do not span the error)."""
+    pts = {m: [(r["error"], r["s"]) for r in row["runs"] if r["method"] == m] for m in METHODS}
+    return [(e, [time_at(pts[m], e) for m in METHODS]) for e in (1e-5, 1e-7)]
 
 
 def markdown(rows: list[dict[str, Any]], total: float, quick: bool) -> str:
     lines = [
-        "# ETDRK4 against DOP853 on the same Fourier system (generated)",
+        "# The registered schemes on the same Fourier system (generated)",
         "",
         f"Machine: {machine()}. {'Quick' if quick else 'Full'} run, {total:.0f} s. Written by "
         "`benchmarks/method_choice.py`; the reading is in docs/benchmarks.md.",
@@ -146,16 +146,21 @@ def markdown(rows: list[dict[str, Any]], total: float, quick: bool) -> str:
         "",
         "At equal error (log-log interpolation; — where a method's runs do not span it):",
         "",
-        "| scene | DOP853 stable step | references agree | error | ETDRK4 [s] | DOP853 [s] | "
-        "DOP853 / ETDRK4 time |",
-        "|---|---|---|---|---|---|---|",
+        "| scene | DOP853 stable step | references agree | error | "
+        + " | ".join(f"{m} [s]" for m in METHODS)
+        + " | "
+        + " | ".join(f"{m} / etdrk4 time" for m in METHODS[1:])
+        + " |",
+        "|---|---|---|---|" + "---|" * (2 * len(METHODS) - 1),
     ]
     for row in rows:
-        for error, te, td in equal_error(row):
-            ratio = f"{td / te:.2f}" if te and td else "—"
+        for error, times in equal_error(row):
+            te = times[0]
+            ratios = [f"{t / te:.2f}" if te and t else "—" for t in times[1:]]
             lines.append(
                 f"| {row['label']} | {row['stable_step']:.3g} | {row['reference_check']:.1e} | "
-                f"{error:.0e} | {_seconds(te)} | {_seconds(td)} | {ratio} |"
+                f"{error:.0e} | {' | '.join(_seconds(t) for t in times)} | "
+                f"{' | '.join(ratios)} |"
             )
     return "\n".join(lines) + "\n"
 

@@ -5,8 +5,8 @@ Run: ``python -m benchmarks.step_overhead [--scenes cba] [--rounds 5]``.
 Per scene of :mod:`work_precision` (full size: (c) and (b) at 256², (a) at 2048 points), warm:
 
 * the whole run's step time against its FFTs, timed as ``work_precision.fft_time_ratio`` does
-  (the run's FFT count of out-of-place transform pairs, right after each run; median ratio of
-  the rounds);
+  (the run's FFT count, the solver's own, of transform pairs by the same backend, right after
+  each run; median ratio of the rounds);
 * the run's time split by what it calls: φ-weights (``_weights``), trial steps, the rest
   (set-up and the driver), in FFT-equivalents per step;
 * the element-wise work of one trial step (its kernels, each timed alone, min of repeats), with
@@ -24,8 +24,10 @@ from collections import defaultdict
 
 import numpy as np
 
-from tdgl.core import etdrk4, kernels
+from tdgl.core import kernels
 from tdgl.core.kernels import flat
+from tdgl.core.stepping.etdrk4 import ETDRK4
+from tdgl.core.transforms import Transforms
 
 from . import work_precision as wp
 from .report import machine
@@ -40,11 +42,11 @@ class Split:
         self.seconds: dict[str, float] = defaultdict(float)
         self.weight_rows = 0
         """rows of the φ-weights the run used last (1: shared; n//2 + 1: point-symmetric)"""
-        self._originals = {name: getattr(etdrk4.ETDRK4, name) for name in self.NAMES}
+        self._originals = {name: getattr(ETDRK4, name) for name in self.NAMES}
 
     def __enter__(self):
         for name, function in self._originals.items():
-            setattr(etdrk4.ETDRK4, name, self._timed(name, function))
+            setattr(ETDRK4, name, self._timed(name, function))
         return self
 
     def _timed(self, name, function):
@@ -62,7 +64,7 @@ class Split:
 
     def __exit__(self, *exc):
         for name, function in self._originals.items():
-            setattr(etdrk4.ETDRK4, name, function)
+            setattr(ETDRK4, name, function)
 
 
 def best(fn, repeats: int = 50) -> float:
@@ -77,14 +79,11 @@ def best(fn, repeats: int = 50) -> float:
 
 def fft_seconds(data: np.ndarray, count: int, real: bool) -> float:
     """Wall time of ``count`` FFTs as ``work_precision.fft_time_ratio`` times them."""
-    shape, axes = data.shape, tuple(range(data.ndim))
-    forward, backward = (wp.fft.rfftn, wp.fft.irfftn) if real else (wp.fft.fftn, wp.fft.ifftn)
-    extra = {"s": shape} if real else {}
+    pair = Transforms(data.shape, real)
     x = np.ascontiguousarray(data.real if real else data)
     start = time.perf_counter()
     for _ in range(count // 2):
-        y = forward(x, axes=axes, workers=wp.spectral.FFT_WORKERS)
-        x = backward(y, axes=axes, workers=wp.spectral.FFT_WORKERS, **extra)
+        x = pair.backward(pair.forward(x), overwrite=True)
     return time.perf_counter() - start
 
 
@@ -133,9 +132,8 @@ def main() -> None:
         scene = scenes[key]
         state = scene.state()
         wp.run_etdrk4(scene, state, 1e-6, "spectral", 1)  # warm (numba cache, scipy plans)
-        with wp.FFTCounter() as counter:
-            _, _, info = wp.run_etdrk4(scene, state, 1e-6, "spectral", 1)
-        count, steps = counter.count, info["steps"] + info["steps_rejected"]
+        _, _, info = wp.run_etdrk4(scene, state, 1e-6, "spectral", 1)
+        count, steps = info["transforms"], info["steps"] + info["steps_rejected"]
         rows = []
         for _ in range(args.rounds):
             with Split() as split:

@@ -11,11 +11,14 @@ Scenes
         short of the finite-time blow-up (β̄, γ̄ > 0; |A| grows from 0.8 to about 1.3).
     (c) 2D, generic saturating coefficients with constant anisotropic d1, d2, 256×256, from
         small noise to a saturated pattern of domains and phase defects, T = 20.
+    (d) 2D, complex coefficients, constant anisotropic d1, d2, mildly stiff (grid spacing 1/2:
+        the stencils' |λ|max ≈ 30, DOP853's stable step ≈ 0.2), 256×256, T = 20 (issue 21: the
+        independent harness's mildly stiff 2D complex problem).
 
 Comparisons
-    (1) time integrators alone, on the semi-discrete system of py-pde's stencils: ETDRK4 with
-        ``symbols="stencil"`` against py-pde's solvers, error against a tight reference of
-        that system;
+    (1) time integrators alone, on the semi-discrete system of py-pde's stencils: each of our
+        schemes (ETDRK4, ETD(3,5)) with ``symbols="stencil"`` against py-pde's solvers, error
+        against a tight reference of that system;
     (2) the continuous problem: error against a spectral reference on a finer grid, each
         solver on a range of grids (the frontier over grid size and tolerance). Dedalus 3, where
         it is installed, is run here on (a) and (c) (IMEX RK443, fixed steps, dealias 3/2).
@@ -35,6 +38,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import functools
+import itertools
 import json
 import logging
 import math
@@ -51,9 +55,11 @@ import pde
 from scipy import fft
 
 import tdgl
-from tdgl.core import spectral
-from tdgl.core.solver import ETDRK4Solver
+from tdgl.core import transforms
+from tdgl.core.solver import SpectralSolver
 from tdgl.core.spectral import SpectralProblem
+from tdgl.core.stepping import DEFAULT
+from tdgl.core.transforms import Transforms
 
 from .report import ROOT, machine, output_dir
 
@@ -137,7 +143,7 @@ def granular_t_safe(eq, state, t_end: float) -> float:
     t0 = 0.0
     for _ in range(6):
         try:
-            solver = ETDRK4Solver(eq, tolerance=1e-10, t_span=(t0, t_end))
+            solver = SpectralSolver(eq, tolerance=1e-10, t_span=(t0, t_end))
             solver.make_stepper(state.copy())(state.copy(), t0, t0 + 1e-6)
             return t0
         except tdgl.IllPosedError as err:
@@ -157,6 +163,10 @@ def make_scenes(quick: bool) -> dict[str, Scene]:
         return lambda t: np.full(np.shape(t), v)
 
     eq_c = tdgl.HybridTDGL(1.0 + 0.3j, 1.0, 1.0, gamma=-1.0, eps=1.0, d1=const(0.8), d2=const(0.3))
+    # complex, Benjamin-Feir stable (d real): saturation and slow coarsening of phase defects
+    eq_d = tdgl.HybridTDGL(
+        1.0 + 0.3j, 1.0, -1.0 + 0.6j, gamma=-0.1, eps=1.0, d1=const(0.8), d2=const(0.3)
+    )
     scenes = {
         "a": Scene(
             "a",
@@ -189,6 +199,17 @@ def make_scenes(quick: bool) -> dict[str, Scene]:
             (0.0, 10.0 if quick else 20.0),
             lambda g: smooth_noise(g, 0.01, 12, 3),
             (32, 64) if quick else (64, 128, 256),
+            96 if quick else 320,
+        ),
+        "d": Scene(
+            "d",
+            "2D complex coefficients, constant anisotropic d1, d2, mildly stiff (Δ = 1/2)",
+            eq_d,
+            (32.0, 32.0) if quick else (128.0, 128.0),
+            64 if quick else 256,
+            (0.0, 10.0 if quick else 20.0),
+            lambda g: smooth_noise(g, 0.1, 24, 5),
+            (64,) if quick else (256,),
             96 if quick else 320,
         ),
     }
@@ -305,44 +326,22 @@ class Point:
     note: str = ""
 
 
-class FFTCounter:
-    """Counts the FFTs the ETDRK4 integrator does (wrapping the fftn, ifftn, rfftn and irfftn
-    of tdgl.core.spectral, which SpectralProblem calls)."""
-
-    NAMES = ("fftn", "ifftn", "rfftn", "irfftn")
-
-    def __init__(self):
-        self.count = 0
-        self._originals = {name: getattr(spectral, name) for name in self.NAMES}
-
-    def __enter__(self):
-        def counting(function):
-            def wrapped(*a, **k):
-                self.count += 1
-                return function(*a, **k)
-
-            return wrapped
-
-        for name, function in self._originals.items():
-            setattr(spectral, name, counting(function))
-        return self
-
-    def __exit__(self, *exc):
-        for name, function in self._originals.items():
-            setattr(spectral, name, function)
-
-
-def run_etdrk4(scene: Scene, state, tol, symbols, repeats, fixed_dt=None):
-    """Solve with the ETDRK4 stepper (the py-pde interface, without trackers)."""
+def run_etdrk4(
+    scene: Scene, state, tol, symbols, repeats, fixed_dt=None, method=DEFAULT, workers=1
+):
+    """Solve with the spectral solver and a scheme (the py-pde interface, without trackers);
+    ``info`` has its counters (steps, transforms, ...)."""
     info = {}
 
     def once():
-        solver = ETDRK4Solver(
+        solver = SpectralSolver(
             scene.eq,
             tolerance=tol,
             symbols=symbols,
             t_span=scene.t_range,
             adaptive=fixed_dt is None,
+            method=method,
+            fft_workers=workers,
         )
         stepper = solver.make_stepper(state, dt=fixed_dt)
         s = state.copy()
@@ -615,34 +614,35 @@ def bench_scene(
     def both_errors(data):
         return rel_l2(data, ref1), rel_l2(data, ref2_n)
 
-    # comparison (1): ETDRK4 stencil ---------------------------------------------------------
+    # comparison (1): our schemes on the stencil system ---------------------------------------
     tols = (1e-4, 1e-6, 1e-8) if quick else (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
     etd_first = None
-    for tol in tols:
+    for method, tol in itertools.product(OURS[scene.key], tols):
         if etd_first is None:
             start = time.perf_counter()
             run_etdrk4(scene, state, tol, "stencil", 1)
             etd_first = time.perf_counter() - start
-        sec, data, info = run_etdrk4(scene, state, tol, "stencil", rep)
+        sec, data, info = run_etdrk4(scene, state, tol, "stencil", rep, method=method)
         e1, e2 = both_errors(data)
         points.append(
             Point(
                 scene.key,
                 1,
-                "etdrk4 (stencil)",
+                f"{method} (stencil)",
                 f"tol={tol:.0e}",
                 scene.n,
                 sec,
                 0.0,
                 e1,
                 info.get("steps"),
+                f"{info['transforms'] / max(1, info['steps']):.1f} FFTs per step",
             )
         )
         points.append(
             Point(
                 scene.key,
                 2,
-                "etdrk4 (stencil)",
+                f"{method} (stencil)",
                 f"tol={tol:.0e}",
                 scene.n,
                 sec,
@@ -651,7 +651,7 @@ def bench_scene(
                 info.get("steps"),
             )
         )
-        log(f"[{scene.key}] etdrk4 stencil tol={tol:.0e}: {sec:.3f}s err {e1:.2e}")
+        log(f"[{scene.key}] {method} stencil tol={tol:.0e}: {sec:.3f}s err {e1:.2e}")
 
     # comparison (1): py-pde solvers on the same grid ------------------------------------------
     dts = stable_dt(scene, scene.n)
@@ -833,8 +833,8 @@ def bench_scene(
 
     points += bench_dedalus(scene, ref2, quick, log, dedalus_cap)
 
-    # default solver (spectral) on the scene grid, comparison (1)-style numbers too
-    fft_ratio = fft_time_ratio(scene, state, rep)
+    # each scheme (spectral) on the scene grid: its step against its FFTs
+    fft_ratio = {method: fft_time_ratio(scene, state, rep, method) for method in OURS[scene.key]}
     log(f"[{scene.key}] FFT ratio {fft_ratio}")
     return {
         "points": points,
@@ -849,29 +849,25 @@ def bench_scene(
     }
 
 
-def fft_time_ratio(scene: Scene, state, rep: int) -> dict[str, float]:
-    """Time per ETDRK4 step against the time of the FFTs it does, measured back to back."""
+def fft_time_ratio(scene: Scene, state, rep: int, method: str = DEFAULT) -> dict[str, float]:
+    """Time per step of a scheme against the time of the FFTs it does, measured back to back
+    (the same backend; the count is the solver's own)."""
     shape = state.data.shape
-    axes = tuple(range(len(shape)))
-    _, _, probe = run_etdrk4(scene, state, 1e-6, "spectral", 1)
+    _, _, probe = run_etdrk4(scene, state, 1e-6, "spectral", 1, method=method)
     real = probe["arithmetic"].startswith("real")
     a = np.ascontiguousarray(state.data.real if real else state.data)
-    forward, backward = (fft.rfftn, fft.irfftn) if real else (fft.fftn, fft.ifftn)
-    extra = {"s": shape} if real else {}
+    pair = Transforms(shape, real)
+    count = int(probe["transforms"])
 
     def ffts(count):
         x = a
         for _ in range(count // 2):
-            y = forward(x, axes=axes, workers=spectral.FFT_WORKERS)
-            x = backward(y, axes=axes, workers=spectral.FFT_WORKERS, **extra)
+            x = pair.backward(pair.forward(x), overwrite=True)
         return x
 
-    with FFTCounter() as counter:
-        run_etdrk4(scene, state, 1e-6, "spectral", 1)
-    count = counter.count
     ratios = []
     for _ in range(max(rep, 3)):
-        sec, _, info = run_etdrk4(scene, state, 1e-6, "spectral", 1)
+        sec, _, info = run_etdrk4(scene, state, 1e-6, "spectral", 1, method=method)
         fsec, _ = median_wall(lambda: ffts(count), 1)
         ratios.append(sec / fsec)
     steps = info["steps"] + info["steps_rejected"]
@@ -951,7 +947,7 @@ scene = wp.make_scenes({quick})[{key!r}]
 state = scene.state()
 t2 = time.perf_counter()
 if {which!r} == "etdrk4":
-    solver = tdgl.ETDRK4Solver(scene.eq, tolerance=1e-6, t_span=scene.t_range)
+    solver = tdgl.SpectralSolver(scene.eq, tolerance=1e-6, t_span=scene.t_range)
     stepper = solver.make_stepper(state)
     t3 = time.perf_counter()
     stepper(state, scene.t_range[0], scene.t_range[0] + 1e-3)
@@ -1008,7 +1004,7 @@ def real_vs_complex(quick: bool, repeats: int = 5) -> dict[str, Any]:
     infos: dict[str, Any] = {}
     for _ in range(repeats):
         for arithmetic in times:
-            solver = ETDRK4Solver(eq, tolerance=1e-6, arithmetic=arithmetic, t_span=(0, 10.0))
+            solver = SpectralSolver(eq, tolerance=1e-6, arithmetic=arithmetic, t_span=(0, 10.0))
             stepper = solver.make_stepper(state)
             s = state.copy()
             start = time.perf_counter()
@@ -1026,6 +1022,41 @@ def real_vs_complex(quick: bool, repeats: int = 5) -> dict[str, Any]:
         }
     out["speed-up"] = out["complex"]["seconds"] / out["auto"]["seconds"]
     return out
+
+
+# FFT backends and threads -----------------------------------------------------------------------
+def backends_and_threads(scenes, keys, quick: bool, rounds: int = 3) -> list[dict[str, Any]]:
+    """ETDRK4 on the stencil system at tolerance 1e-6 with each installed FFT backend on one
+    thread and the default backend on two, alternated round by round (warm: one run each
+    first); the median wall time of the rounds, and the speed-up against scipy on one."""
+    configs = [(b, 1) for b in transforms.BACKENDS] + [(transforms.backend_name(), 2)]
+    rows = []
+    for key in keys:
+        scene = scenes[key]
+        state = scene.state()
+        times: dict[tuple[str, int], list[float]] = {c: [] for c in configs}
+        for r in range(rounds + 1):
+            for backend, workers in configs:
+                previous = transforms.use_backend(backend)
+                try:
+                    sec, _, _ = run_etdrk4(scene, state, 1e-6, "stencil", 1, workers=workers)
+                finally:
+                    transforms.use_backend(previous)
+                if r:  # the first round warms (plans, wisdom, caches)
+                    times[(backend, workers)].append(sec)
+        base = float(np.median(times[("scipy", 1)]))
+        for (backend, workers), values in times.items():
+            seconds = float(np.median(values))
+            rows.append(
+                dict(
+                    scene=key,
+                    backend=backend,
+                    workers=workers,
+                    seconds=seconds,
+                    **{"speed-up": base / seconds},
+                )
+            )
+    return rows
 
 
 # coefficient sweeps ------------------------------------------------------------------------------
@@ -1058,6 +1089,7 @@ def plot(results: dict[str, Any], path: Path) -> None:
     fig, axes = plt.subplots(2, len(keys), figsize=(4.2 * len(keys), 7.2), squeeze=False)
     markers = {
         "etdrk4": "o",
+        "etd35": "h",
         "runge-kutta": "s",
         "euler": "v",
         "implicit": "^",
@@ -1098,7 +1130,7 @@ def plot(results: dict[str, Any], path: Path) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="small grids, few points (CI)")
-    parser.add_argument("--scenes", default="abc")
+    parser.add_argument("--scenes", default="abcd")
     parser.add_argument("--no-docs", action="store_true", help="write no tables or figures")
     parser.add_argument(
         "--out",
@@ -1134,6 +1166,8 @@ def main() -> None:
     log(f"coefficients: {coeff}")
     arithmetic = real_vs_complex(args.quick)
     log(f"real vs complex arithmetic: {arithmetic}")
+    backends = backends_and_threads(scenes, [k for k in "ad" if k in args.scenes], args.quick)
+    log(f"FFT backends and threads: {backends}")
     total = time.perf_counter() - begin
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
@@ -1153,7 +1187,9 @@ def main() -> None:
         fig = docs / "figures" / f"work_precision{suffix}.png"
         fig.parent.mkdir(parents=True, exist_ok=True)
         plot(results, fig)
-        text = markdown(results, scenes, summary, cold, coeff, arithmetic, total, args.quick, fig)
+        text = markdown(
+            results, scenes, summary, cold, coeff, arithmetic, backends, total, args.quick, fig
+        )
         out = docs / f"benchmarks_work_precision_generated{suffix}.md"
         out.write_text(text)
         log(f"wrote {out} and {fig}")
@@ -1164,13 +1200,15 @@ def summarise(results, scenes) -> dict[str, Any]:
     lines, rows = [], []
     for key, res in results.items():
         pts = res["points"]
-        t_etd, how_etd = time_at(pts, "etdrk4", 1, 1e-6)
+        t_etd, how_etd = time_at(pts, f"{DEFAULT} (stencil)", 1, 1e-6)
+        ours = {m: time_at(pts, f"{m} (stencil)", 1, 1e-6) for m in OURS[key]}
         best, best_name, best_how = None, None, ""
         for name in ("runge-kutta", "euler", "implicit", "crank-nicolson", "scipy"):
             t, how = time_at(pts, name, 1, 1e-6)
             if t is not None and (best is None or t < best):
                 best, best_name, best_how = t, name, how
         ratio = best / t_etd if (best and t_etd) else None
+        ratios = {m: best / t if (best and t) else None for m, (t, _) in ours.items()}
         # comparison 2: the error each reaches in the wall time of ETDRK4 (default) at 1e-6
         t2, _ = time_at(pts, "etdrk4 (spectral", 2, 1e-6, n=None)
         e_etd = error_at(pts, "etdrk4 (spectral", t2 * 1.05) if t2 else None
@@ -1200,11 +1238,13 @@ def summarise(results, scenes) -> dict[str, Any]:
                 budget_rk=budget_rk,
                 e_rk_best=e_rk_best,
                 e_etd_rk=e_etd_rk,
+                ours=ours,
+                ratios=ratios,
             )
         )
         lines.append(
-            f"({key}) at 1e-6: etdrk4 {t_etd} ({how_etd}); best py-pde {best_name} "
-            f"{best} ({best_how}); ratio {ratio}"
+            f"({key}) at 1e-6: {', '.join(f'{m} {t} ({h})' for m, (t, h) in ours.items())}; "
+            f"best py-pde {best_name} {best} ({best_how}); ratios {ratios}"
         )
     dedalus = dedalus_rows(results)
     for r in dedalus:
@@ -1252,9 +1292,19 @@ def _f(x, fmt="{:.3g}"):
     return "—" if x is None else fmt.format(x)
 
 
-SPEED_TARGETS = {"a": 10.0, "b": 5.0, "c": 1.5}
-"""Issue 12: speed-up over py-pde's best built-in at 1e-6, comparison (1), per scene ((a) is
-the stiff 1D cubic–quintic target, stated there for ≥ 2000 points)."""
+SPEED_TARGETS = {"a": 10.0, "b": 5.0, "c": 1.5, "d": 1.5}
+"""Issues 12 and 21: speed-up over py-pde's best built-in at 1e-6, comparison (1), per scene
+((a) is the stiff 1D cubic–quintic target, stated for ≥ 2000 points; (d) the mildly stiff 2D
+complex one of issue 21)."""
+OURS = {
+    "a": ("etdrk4", "etd35"),
+    "b": ("etdrk4", "etd35"),
+    "c": ("etdrk4", "etd35", "lawson8"),
+    "d": ("etdrk4", "etd35", "dop853", "lawson8"),
+}
+"""Our schemes in comparison (1), per scene: the explicit ones only where the problem is mildly
+stiff (DOP853 needs 30 s per run at (a)'s 2048 points: benchmarks/method_choice.py)."""
+SCHEME_LABELS = {"etdrk4": "ETDRK4", "etd35": "ETD(3,5)", "dop853": "DOP853", "lawson8": "Lawson8"}
 FFTS_PER_STEP_TARGET, STEP_FFT_RATIO_TARGET = 10.0, 1.5
 """Issue 12: FFTs per accepted step, and step time over the time of those FFTs (at 256²)."""
 
@@ -1282,7 +1332,9 @@ def dedalus_table(w, rows: list[dict[str, Any]]) -> None:
     w("")
 
 
-def markdown(results, scenes, summary, cold, coeff, arithmetic, total, quick, fig) -> str:
+def markdown(
+    results, scenes, summary, cold, coeff, arithmetic, backends, total, quick, fig
+) -> str:
     out = []
     w = out.append
     w(f"<!-- generated by benchmarks/work_precision.py{' --quick' if quick else ''} -->")
@@ -1301,17 +1353,20 @@ def markdown(results, scenes, summary, cold, coeff, arithmetic, total, quick, fi
     w(f"![work-precision](figures/{fig.name})\n")
     w("### Targets (one run, side by side)\n")
     w(
-        "| scene | ETDRK4 time at 1e-6, comparison (1) | best py-pde built-in | its time at "
-        "1e-6 | speed-up | target |"
+        "| scene | best py-pde built-in | its time at 1e-6 | our scheme | its time at 1e-6, "
+        "comparison (1) | speed-up | target |"
     )
-    w("|---|---|---|---|---|---|")
+    w("|---|---|---|---|---|---|---|")
     for r in summary["rows"]:
         target = SPEED_TARGETS[r["scene"]]
-        w(
-            f"| ({r['scene']}) | {_f(r['t_etd'])} s ({r['how_etd']}) | {r['best']} | "
-            f"{_f(r['t_best'])} s ({r['how_best']}) | {_f(r['ratio'], '{:.1f}×')} | "
-            f"≥{target:g}× {'met' if r['ratio'] and r['ratio'] >= target else 'MISSED'} |"
-        )
+        for method, (t, how) in r["ours"].items():
+            ratio = r["ratios"][method]
+            verdict = "met" if ratio and ratio >= target else "MISSED"
+            w(
+                f"| ({r['scene']}) | {r['best']} | {_f(r['t_best'])} s ({r['how_best']}) | "
+                f"{SCHEME_LABELS[method]}{' (default)' if method == DEFAULT else ''} | "
+                f"{_f(t)} s ({how}) | {_f(ratio, '{:.1f}×')} | ≥{target:g}× {verdict} |"
+            )
     w("")
     w("Comparison (2), the continuous problem: the error each reaches in the same wall time.\n")
     w("| scene | wall time | ETDRK4 (spectral) best error | py-pde RK best error (any grid) |")
@@ -1329,22 +1384,39 @@ def markdown(results, scenes, summary, cold, coeff, arithmetic, total, quick, fi
     if summary["dedalus"]:
         dedalus_table(w, summary["dedalus"])
     w(
-        "ETDRK4 time per step against the FFTs it does (default solver, tolerance 1e-6, "
-        "FFTs timed alone right after each run):\n"
+        "Time per step of each scheme against the FFTs it does (spectral symbols, tolerance "
+        f"1e-6, FFTs by {transforms.backend_name()}, timed alone right after each run):\n"
     )
     w(
         f"Targets: ≤ {FFTS_PER_STEP_TARGET:g} FFTs per step, step time ≤ "
         f"{STEP_FFT_RATIO_TARGET:g}× the FFTs' time (at 256²).\n"
     )
-    w("| scene | grid | arithmetic | FFTs per step | ms per step | ms per FFT | step / FFT time |")
-    w("|---|---|---|---|---|---|---|")
+    w(
+        "| scene | scheme | grid | arithmetic | FFTs per step | ms per step | ms per FFT | "
+        "step / FFT time |"
+    )
+    w("|---|---|---|---|---|---|---|---|")
     for key, res in results.items():
-        f = res["fft"]
-        w(
-            f"| ({key}) | {scenes[key].n} | {f['arithmetic']} | {f['ffts_per_step']:.1f} | "
-            f"{f['step_ms']:.3g} | {f['fft_ms']:.3g} | {f['ratio']:.2f} |"
-        )
+        for method, f in res["fft"].items():
+            w(
+                f"| ({key}) | {method} | {scenes[key].n} | {f['arithmetic']} | "
+                f"{f['ffts_per_step']:.1f} | {f['step_ms']:.3g} | {f['fft_ms']:.3g} | "
+                f"{f['ratio']:.2f} |"
+            )
     w("")
+    if backends:
+        w(
+            "FFT backends and threads in the solver (ETDRK4, stencil symbols, tolerance 1e-6, "
+            "warm, the configurations alternated round by round, median of the rounds):\n"
+        )
+        w("| scene | backend | FFT threads | wall [s] | speed-up vs scipy, 1 thread |")
+        w("|---|---|---|---|---|")
+        for row in backends:
+            w(
+                f"| ({row['scene']}) | {row['backend']} | {row['workers']} | "
+                f"{row['seconds']:.3g} | {row['speed-up']:.2f}× |"
+            )
+        w("")
     w(
         f"Real against complex arithmetic (real Ginzburg–Landau, {arithmetic['n']}², τ = 0…10, "
         "tolerance 1e-6, runs alternated, warm, median):\n"

@@ -28,9 +28,9 @@ N̂ (the next step's F1), and max|δ|; against ETDRK4's 9 it must take 1.44× fe
 
 *Weights.* Per step size 30 arrays (the weights of each stage's terms, the differences
 expanded: F2 − F3 and F2 − 3F4/2 as separate weights), from φ0…φ3 of hL̄/4, hL̄/2, 3hL̄/4
-and hL̄ (:func:`~tdgl.core.phi_functions.phi_functions`), cached like ETDRK4's in the layouts
-of :mod:`tdgl.core.kernels` (one shared row, the point-symmetric half); each stage is one
-:func:`~tdgl.core.kernels.combination_kernel` pass.
+and hL̄ in one pass (:func:`~tdgl.core.kernels.etd35_weights_kernel`), cached like ETDRK4's in
+the layouts of :mod:`tdgl.core.kernels` (one shared row, the point-symmetric half); each stage
+is one :func:`~tdgl.core.kernels.combination_kernel` pass.
 
 *References.* P. Whalen, M. Brio and J. V. Moloney, J. Comput. Phys. 280, 579 (2015);
 rkstiff's ``etd35.py`` (the same coefficients, contour-integral φ-functions; ours are
@@ -43,8 +43,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..kernels import combination_kernel, max_abs, rows
-from ..phi_functions import phi_functions
+from ..kernels import combination_kernel, etd35_weights_kernel, max_abs, rows
 from .contract import Trial
 from .exponential import ExponentialScheme
 
@@ -87,29 +86,7 @@ class ETD35(ExponentialScheme, name="etd35"):
         return self._state[1]
 
     def _compute_weights(self, z: np.ndarray, h: float, out: tuple[np.ndarray, ...]) -> None:
-        e14, p14, q14, _ = phi_functions(0.25 * z)
-        e12, p12, q12, _ = phi_functions(0.5 * z)
-        e34, p34, q34, _ = phi_functions(0.75 * z)
-        e1, p1, q1, r1 = phi_functions(z)
-        p14, p12, p34, p1 = h * p14, h * p12, h * p34, h * p1  # P1_c
-        q14, q12, q34, q1 = 2 * h * q14, 2 * h * q12, 2 * h * q34, 2 * h * q1  # P2_c
-        r1 = 6 * h * r1  # P3
-        a62 = 8 * p1 / 7
-        w5 = (-313 * p1 + 883 * q1 - 90 * r1) / 1350
-        weights = (
-            e14, p14 / 4,  # k2
-            e14, (p14 - q14 / 2) / 4, q14 / 8,  # k3
-            e12, (p12 - q12) / 2, q12 / 2,  # k4
-            e34, 3 * (p34 - 3 * q34 / 4) / 4, -3 * p34 / 8, 3 * p34 / 8, 9 * q34 / 16,  # k5
-            e1, (-77 * p1 + 59 * q1) / 42, a62, (111 * p1 - 87 * q1) / 28, -1.5 * a62,
-            (-47 * p1 + 143 * q1) / 84,  # k6
-            e1, 7 * (257 * p1 - 497 * q1 + 270 * r1) / 2700,
-            (1097 * p1 - 467 * q1 - 150 * r1) / 1350, 2 * (-49 * p1 + 199 * q1 - 135 * r1) / 225,
-            w5, (509 * p1 - 2129 * q1 + 1830 * r1) / 2700,  # the update
-            -w5, 4 * w5, -6 * w5, 4 * w5, -w5,  # the estimate
-        )  # fmt: skip
-        for target, value in zip(out, weights, strict=True):
-            np.copyto(target, value)
+        etd35_weights_kernel(z.reshape(-1), h, tuple(w.reshape(-1) for w in out))
 
     def _groups(self, weights: tuple[np.ndarray, ...]) -> list[tuple[np.ndarray, ...]]:
         """The weight set split by stage (:data:`_SLOTS`)."""

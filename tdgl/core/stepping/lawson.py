@@ -36,7 +36,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from scipy.integrate import DOP853 as _TABLEAU
 
-from ..kernels import combination_kernel, rows
+from ..kernels import combination_kernel, lawson_error_kernel, lawson_stage_kernel, rows
 from .contract import Trial
 from .exponential import ExponentialScheme
 
@@ -79,10 +79,10 @@ class Lawson8(ExponentialScheme, name="lawson8"):
 
     def _compute_weights(self, z: np.ndarray, h: float, out: tuple[np.ndarray, ...]) -> None:
         n = len(NODES)
-        with np.errstate(over="ignore"):
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
             for i, c in enumerate(NODES):
                 np.exp(c * z, out=out[i])
-                np.exp(-c * z, out=out[n + i])
+                np.divide(1.0, out[i], out=out[n + i])  # E_−c = 1/E_c
 
     def start(self, u: np.ndarray, t: float) -> None:
         p = self.problem
@@ -107,25 +107,21 @@ class Lawson8(ExponentialScheme, name="lawson8"):
         def e(node: float, sign: int) -> np.ndarray:
             return rows(weights[_INDEX[node] + (0 if sign > 0 else n)])
 
-        shape = uh.shape
-        if self._stages is None or self._stages.shape[1:] != (uh.size,):
-            self._stages = np.empty((STAGES + 1, uh.size), dtype=complex)
+        y = rows(uh)
+        if self._stages is None or self._stages.shape[1:] != y.shape:
+            self._stages = np.empty((STAGES + 1, *y.shape), dtype=complex)
         k = self._stages
-        y = uh.reshape(-1)
-        k[0] = self._explicit(uh, remainders[0], nu).reshape(-1)  # G_0 = F(Â, t): E_0 = 1
+        k[0] = rows(self._explicit(uh, remainders[0], nu))  # G_0 = F(Â, t): E_0 = 1
         a = _TABLEAU.A
         stage = np.empty_like(uh)
         with np.errstate(all="ignore"):  # overflow of E_−c: a non-finite trial, rejected
             for s in range(1, STAGES):
-                w = (y + h * np.dot(a[s, :s], k[:s])).reshape(shape)
                 node = float(c[s])
-                combination_kernel((e(node, 1),), (rows(w),), rows(stage))
+                lawson_stage_kernel(y, k, h * a[s, :s], e(node, 1), rows(stage))
                 fs = self._explicit(stage, remainders[_INDEX[node]], overwrite=True)
-                g = k[s].reshape(shape)
-                combination_kernel((e(node, -1),), (rows(fs),), rows(g))
-            w = (y + h * np.dot(_TABLEAU.B, k[:STAGES])).reshape(shape)
+                combination_kernel((e(node, -1),), (rows(fs),), k[s])
             uh_new = np.empty_like(uh)
-            combination_kernel((e(1.0, 1),), (rows(w),), rows(uh_new))
+            lawson_stage_kernel(y, k, h * _TABLEAU.B, e(1.0, 1), rows(uh_new))
             u_new = p.backward(uh_new)
             self.statistics.nonlinear_evaluations += 1
             n_new, amplitude = p.nonlinear_and_max(u_new)
@@ -133,16 +129,12 @@ class Lawson8(ExponentialScheme, name="lawson8"):
             if remainders[-1] is not None:
                 f_new = n_new.copy()
                 self._add_remainder(f_new, uh_new, remainders[-1])
-            combination_kernel((e(1.0, -1),), (rows(f_new),), rows(k[STAGES].reshape(shape)))
+            combination_kernel((e(1.0, -1),), (rows(f_new),), k[STAGES])
             error = math.nan
             if estimate:
                 scale = math.sqrt(y.size) * math.sqrt(math.prod(p.shape))
-                norms = []
-                for weights_e in (_TABLEAU.E5, _TABLEAU.E3):
-                    d = np.dot(weights_e, k).reshape(shape)
-                    combination_kernel((e(1.0, 1),), (rows(d),), rows(stage))
-                    norms.append(float(np.linalg.norm(stage)) / scale)
-                e5, e3 = norms
+                s5, s3 = lawson_error_kernel(k, _TABLEAU.E5, _TABLEAU.E3, e(1.0, 1))
+                e5, e3 = math.sqrt(s5) / scale, math.sqrt(s3) / scale
                 denominator = math.sqrt(e5 * e5 + 0.01 * e3 * e3)
                 if denominator > 0:
                     error = h * e5 * e5 / denominator

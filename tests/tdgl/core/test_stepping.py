@@ -1,9 +1,10 @@
-"""The stepping framework: the registry, ETD(3,5), typed statistics, FFT backends and threads.
+"""The stepping framework: the registry, ETD(3,5), Lawson8, typed statistics, FFT backends.
 
 Every scheme is checked against something independent: ETD(3,5)'s fixed-step order against a
-fine ETDRK4 run on the time-dependent 2D problem of the order test, its adaptive result against
-the Landau closed form; the FFT backends against numpy's FFT; the FFT count against the count
-the contract states (ETDRK4 9 per trial step, ETD(3,5) 13, two per start).
+fine ETDRK4 run, Lawson8's against a fine ETD(3,5) run, on the time-dependent 2D problem of the
+order test; their adaptive results against the Landau closed form; the FFT backends against
+numpy's FFT; the FFT count against the count the schemes state (ETDRK4 9 per trial step,
+ETD(3,5) 13, Lawson8 24, two per start).
 """
 
 from __future__ import annotations
@@ -65,10 +66,27 @@ def test_etd35_has_order_five_on_time_dependent_hybrid_terms():
     assert order >= 4.8, (order, errors)  # measured 5.0
 
 
+def test_lawson8_has_order_eight_on_time_dependent_hybrid_terms():
+    """Fixed steps h = 1, 1/2, 1/4 over τ = 0…4 against ETD(3,5) at h = 1/64 (a different
+    scheme: its error there is below 1e-13); measured order 7.75."""
+    eq, state = _order_problem()
+    reference = tdgl.solve(eq, state, 4.0, dt=1 / 64, method="etd35", hybrid_cutoff=math.inf)
+    steps = np.array([1.0, 0.5, 0.25])
+    errors = [
+        np.abs(
+            tdgl.solve(eq, state, 4.0, dt=h, method="lawson8", hybrid_cutoff=math.inf).data
+            - reference.data
+        ).max()
+        for h in steps
+    ]
+    order = np.polyfit(np.log(steps), np.log(errors), 1)[0]
+    assert order >= 7.3, (order, errors)
+
+
 def test_etd35_adaptive_meets_the_landau_solution_and_counts_its_ffts():
     sigma, beta, a0, t_end = 1 + 0.5j, -1 - 0.7j, 0.1 * np.exp(0.3j), 5.0
     eq = tdgl.LayeringTDGL(sigma, 0.2, beta)
-    for method, per_step in (("etdrk4", 9), ("etd35", 13)):
+    for method, per_step in (("etdrk4", 9), ("etd35", 13), ("lawson8", 24)):
         result, info = tdgl.solve(
             eq, field_1d(a0), t_end, tolerance=1e-10, method=method, ret_info=True
         )
