@@ -1,9 +1,11 @@
 """FFT backends for the spectral stepper, measured side by side in one process (issue 21).
 
 Times a forward plus inverse transform pair of the shapes of the benchmark scenes (2048 points
-complex, 256² complex, 256² real-to-complex) with scipy.fft, pyFFTW (planned FFTW objects,
-FFTW_MEASURE and FFTW_PATIENT, wisdom kept for the process) and ducc0, where installed, on one
-and on two threads. The backends are interleaved round by round (the machine is shared: only
+complex, 256² complex, 256² real-to-complex) with scipy.fft (complex: in place, with
+``overwrite_x``; real: into new arrays, as scipy has no output argument), pyFFTW (planned FFTW
+objects between fixed arrays, FFTW_MEASURE and FFTW_PATIENT, the inverse normalised by the
+object) and ducc0 (into given arrays, the 1/M in the transform), where installed, on one and
+on two threads. The backends are interleaved round by round (the machine is shared: only
 ratios of one run mean anything); each number is the median over rounds of the best of a few
 repeats. Prints a table; ``--quick`` takes fewer rounds.
 
@@ -33,9 +35,11 @@ def _scipy(x: np.ndarray, real: bool, workers: int) -> Pair:
                        workers=workers)  # fmt: skip
 
     else:
+        buffer = x.copy()
 
-        def pair() -> None:
-            fft.ifftn(fft.fftn(x, axes=axes, workers=workers), axes=axes, workers=workers)
+        def pair() -> None:  # in place, as the stepper transforms its stages
+            y = fft.fftn(buffer, axes=axes, workers=workers, overwrite_x=True)
+            fft.ifftn(y, axes=axes, workers=workers, overwrite_x=True)
 
     return pair
 

@@ -36,7 +36,7 @@ import numpy as np
 
 from ..errors import AmplitudeStop, BlowUpError
 from ..kernels import max_abs
-from .contract import Advance, Scheme, StepControl, StepStatistics
+from .contract import Advance, Scheme, StepControl, StepStatistics, Trial
 
 SAFETY, GROW, SHRINK = 0.9, 4.0, 0.2
 """Step-size control: safety factor, largest growth and largest shrink factor per step."""
@@ -140,19 +140,19 @@ class Controller:
         j = math.floor(grid * math.log2(h) + 1e-9)
         return 2.0 ** (j / grid)
 
-    def _accept(self, trial: object, t: float, h: float, h_nominal: float, mode: str) -> None:
+    def _accept(self, trial: Trial, t: float, h: float, h_nominal: float, mode: str) -> None:
         """Check an accepted step (finite, bounds), count it and make it the current state."""
         scheme = self.scheme
-        amplitude = trial.amplitude  # type: ignore[attr-defined]
+        amplitude = trial.amplitude
         if not np.isfinite(amplitude):
             self._blow_up(f"non-finite values after a {mode} step h = {h:.3g} at t = {t:.6g}", t)
         self.statistics.steps += 1
-        u_old, u_new = scheme.u, trial.u  # type: ignore[attr-defined]
+        u_old, u_new = scheme.u, trial.u
         beyond = check_amplitude(self.control, amplitude, t + h, u_new.copy, (t, u_old.copy))
         if beyond is not None:
             self._blow_up(beyond, t + h, u_new)
         self.statistics.dt.add(h)
-        scheme.accept(trial, t, h, h_nominal)  # type: ignore[arg-type]
+        scheme.accept(trial, t, h, h_nominal)
 
     def _blow_up(self, what: str, t: float, u: np.ndarray | None = None) -> None:
         """Raise BlowUpError with the cause named, the state ``u`` (default: the current)."""
