@@ -167,8 +167,9 @@ class Solver:
         amplitude_bound: max|Ā| at which the run is stopped as a blow-up.
         hybrid_tol: bound for dropping the ξ-terms (default 0.1·tolerance).
         method: the scheme, one of :data:`tdgl.core.stepping.SCHEMES`: "etdrk4" (the
-            default), "etd35" (fifth order) or "dop853" (explicit eighth order on the same
-            Fourier system: a check of a run by an independent integrator).
+            default), "etd35" (fifth order), "dop853" (explicit eighth order on the same
+            Fourier system: a check of a run by an independent integrator) or "lawson8"
+            (DOP853 with the integrating factor, for mildly stiff problems).
     """
 
     tolerance: float = 1e-6

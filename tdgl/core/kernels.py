@@ -1,12 +1,12 @@
-"""Fused element-wise kernels of the ETDRK4 stages (numba, cached on disk).
+"""Fused element-wise kernels of the schemes' stages (numba, cached on disk).
 
-Each kernel is one pass over memory; :mod:`tdgl.core.etdrk4` calls them on views of
-C-contiguous arrays: the stage kernels on 2D views (rows, last axis; a 1D problem is one row),
-with φ-weights in one of three layouts (:func:`_layout`): one row per row; one row shared by
-every row (an operator without ξ-terms is the same in each row: at 256² its weights are 1/256
-of the memory and stay in cache); or, for a point-symmetric operator on a full spectrum, the
-rows 0…n//2, which the other rows read mirrored; the other kernels on flat arrays. Compiled
-once per machine (a few seconds) and then loaded from numba's on-disk cache.
+Each kernel is one pass over memory; the schemes of :mod:`tdgl.core.stepping` call them on
+views of C-contiguous arrays: the stage kernels on 2D views (rows, last axis; a 1D problem is
+one row), with φ-weights in one of three layouts (:func:`_layout`): one row per row; one row
+shared by every row (an operator without ξ-terms is the same in each row: at 256² its weights
+are 1/256 of the memory and stay in cache); or, for a point-symmetric operator on a full
+spectrum, the rows 0…n//2, which the other rows read mirrored; the other kernels on flat
+arrays. Compiled once per machine (a few seconds) and then loaded from numba's on-disk cache.
 
 At 256² the arrays (1 MB each) live in the last-level cache and a pass costs about what its
 memory traffic does, if the loop is vectorized: an output array that may alias an input makes

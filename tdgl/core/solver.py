@@ -90,10 +90,11 @@ class SpectralSolver(SolverBase):
                 when every coefficient and the state are real, else complex; "complex"
                 always uses complex FFTs. ``info["arithmetic"]`` says which ran.
             method: the scheme, a name of :data:`tdgl.core.stepping.SCHEMES`: "etdrk4"
-                (Cox–Matthews, the default), "etd35" (Whalen–Brio–Moloney, fifth order) or
+                (Cox–Matthews, the default), "etd35" (Whalen–Brio–Moloney, fifth order),
                 "dop853" (explicit, adaptive only: an independent integrator of the same
-                system; docs/benchmarks.md says where each is faster). ``info["method"]``
-                says which ran.
+                system) or "lawson8" (DOP853 with the integrating factor: the fastest where
+                L is mildly stiff); docs/benchmarks.md says where each is faster.
+                ``info["method"]`` says which ran.
             fft_workers: threads of the FFTs (1: single-threaded, like py-pde's numba
                 solvers; 2 on a two-core machine: docs/benchmarks.md).
             t_span: the span of the run (passed automatically by ``eq.solve``); without

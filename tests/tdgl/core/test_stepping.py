@@ -19,7 +19,8 @@ import tdgl
 from tdgl.app.problem import resource_estimate
 from tdgl.app.scene import SceneError, default_scene, scene_from_dict
 from tdgl.core import transforms
-from tdgl.core.stepping import SCHEMES, Scheme, scheme_names
+from tdgl.core.solver import SpectralSolver
+from tdgl.core.stepping import DEFAULT, SCHEMES, Scheme, scheme_names
 
 from .test_etdrk4 import _order_problem, cubic_exact, field_1d
 
@@ -37,6 +38,14 @@ def test_the_registry_names_every_scheme_once_and_is_what_the_scene_accepts():
         assert scene_from_dict({"solver": {"method": name}}).solver.method == name
     with pytest.raises(SceneError, match=r"solver\.method = 'rk4' is not one of 'etdrk4', 'dop"):
         scene_from_dict({"solver": {"method": "rk4"}})
+
+
+def test_the_scene_and_the_solver_default_to_the_registrys_default():
+    """One default scheme: the scene's literal and the solver's argument are the registry's."""
+    assert DEFAULT == "etdrk4" and DEFAULT in SCHEMES
+    assert default_scene().solver.method == DEFAULT
+    eq = tdgl.LayeringTDGL(1.0, 1.0, -1.0)
+    assert SpectralSolver(eq).scheme is SCHEMES[DEFAULT]
 
 
 def test_the_resource_estimate_counts_the_arrays_the_scheme_states():
