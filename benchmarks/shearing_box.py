@@ -10,8 +10,8 @@ from the initial state of examples/shearing_box_2d.py (an envelope Ā of rms 10�
    and of the 2D real transforms the step makes (counted, and timed one by one on the same
    arrays: ``numpy.fft.rfftn``/``irfftn`` of one field), so the step's cost against its
    FFTs; steps and wall time per unit τ on the transient τ ∈ [0, 0.04] at rtol 10⁻⁵;
-2. how far 64² and 128² get in ``--budget`` seconds (default 600, the issue's ten minutes)
-   from τ = 0 at rtol 10⁻⁵, and the time the transient τ ≤ 2 would take at that rate;
+2. how far 64² and 128² get towards τ = 10⁵ in ``--budget`` seconds (default 600, the
+   issue's ten minutes) from τ = 0 at rtol 10⁻⁵, and how long the transient τ ≤ 2 took;
 3. tolerance: the envelope's rms and ξ-coherence at τ = 0.16 (the peak of the shear's
    transient amplification) at rtol 10⁻⁴, 10⁻⁵, 10⁻⁶ on 32 × 64, against rtol 10⁻⁷.
 
@@ -93,7 +93,7 @@ def per_grid(nx: int, ny: int) -> dict:
     started = time.perf_counter()
     for _ in range(repeats * 10):
         np.fft.rfftn(field)
-        np.fft.irfftn(spectrum, s=field.shape)
+        np.fft.irfftn(spectrum, s=field.shape, axes=(0, 1))
     transform = (time.perf_counter() - started) / (repeats * 20)
     with counting_transforms() as count:
         res = box.run(initial, 0.04, [0.04], rtol=1e-5)
@@ -113,20 +113,23 @@ def per_grid(nx: int, ny: int) -> dict:
 
 
 def budget_run(nx: int, ny: int, budget: float) -> dict:
-    """How far the box gets from τ = 0 in ``budget`` seconds."""
+    """How far the box gets from τ = 0 in ``budget`` seconds (towards τ = 10⁵), and when it
+    passed the transient τ = 2."""
     box, initial = make_box(nx, ny)
     started = time.perf_counter()
-    reached = [0.0]
+    reached, transient = [0.0], [np.inf]
 
     def progress(tau: float) -> None:
         reached[0] = tau
+        if tau >= 2.0 and transient[0] == np.inf:
+            transient[0] = time.perf_counter() - started
         if time.perf_counter() - started > budget:
             raise KeyboardInterrupt  # the run returns what it has, status "interrupted"
 
-    res = box.run(initial, 2.0, [2.0], rtol=1e-5, progress=progress)
+    res = box.run(initial, 1e5, [1e5], rtol=1e-5, progress=progress)
     wall = time.perf_counter() - started
     return {"grid": f"{nx} × {ny}", "tau": reached[0], "wall": wall, "steps": res.stats["steps"],
-            "transient": wall * 2.0 / reached[0] if reached[0] else np.inf}  # fmt: skip
+            "transient": transient[0]}  # fmt: skip
 
 
 def tolerance(nx: int, ny: int) -> list[dict]:
@@ -179,7 +182,7 @@ def main() -> None:
         "",
         f"## How far a run gets in {budget:g} s (from τ = 0, rtol 10⁻⁵)",
         "",
-        "| grid | τ reached | steps | wall (s) | transient τ ≤ 2 at this rate (s) |",
+        "| grid | τ reached (of 10⁵) | steps | wall (s) | the transient τ ≤ 2 took (s) |",
         "|---|---|---|---|---|",
     ]
     for nx, ny in ((32, 32),) if args.quick else ((64, 64), (128, 128)):
