@@ -66,8 +66,13 @@ class BoxFlux:
         inv = 1.0 / nu
         return [nu, m * inv, n * inv, 2.0 * energy * inv]
 
-    def rhs(self, c: list[Field], dx: Derivative, dy: Derivative) -> list[Field]:
-        """∂_t (ν, m, n, E) with the laboratory derivatives ``dx``, ``dy``."""
+    def fluxes(
+        self, c: list[Field], dx: Derivative, dy: Derivative
+    ) -> tuple[list[tuple[Field, Field]], list[Field | None]]:
+        """The fluxes (F_x, F_y) and the remaining terms S of each of (ν, m, n, E), so that
+        ∂_t c = −∂_x F_x − ∂_y F_y + S (the module docstring; None: S = 0). A spectral code
+        takes the divergence in Fourier space (:meth:`hydro.shearing_box.ShearingBoxDNS.rhs`),
+        one forward transform per flux."""
         nu, m, n, energy = c
         _, u, w, theta = self.primitive(c)
         tr = transport(nu, self.e, self.g, self.kappa_form)
@@ -91,9 +96,16 @@ class BoxFlux:
             * (4.0 * theta - 3.0 * SQRT_PI_2 * sqrt_theta * div)
         )
         work = p_xx * ux + p_xy * shear + p_yy * wy
-        return [
-            -dx(m) - dy(n),
-            -dx(m * u + p_xx) - dy(m * w + p_xy) - self.eps * n,
-            -dx(n * u + p_xy) - dy(n * w + p_yy),
-            -dx(energy * u + q_x) - dy(energy * w + q_y) - work - chi,
+        fluxes = [
+            (m, n),
+            (m * u + p_xx, m * w + p_xy),
+            (n * u + p_xy, n * w + p_yy),
+            (energy * u + q_x, energy * w + q_y),
         ]
+        return fluxes, [None, -self.eps * n, None, -work - chi]
+
+    def rhs(self, c: list[Field], dx: Derivative, dy: Derivative) -> list[Field]:
+        """∂_t (ν, m, n, E) with the laboratory derivatives ``dx``, ``dy``."""
+        fluxes, rest = self.fluxes(c, dx, dy)
+        out = [-dx(fx) - dy(fy) for fx, fy in fluxes]
+        return [o if r is None else o + r for o, r in zip(out, rest, strict=True)]

@@ -160,19 +160,32 @@ class ShearingBoxDNS:
 
     # --- right-hand side -----------------------------------------------------------------------
     def rhs(self, spectra: np.ndarray, strain: float) -> np.ndarray:
-        """d(spectra)/dτ at strain S (τ = ε²t), de-aliased."""
+        """d(spectra)/dτ at strain S (τ = ε²t), de-aliased: the fluxes of
+        :meth:`BoxFlux.fluxes` from the fields and their gradients (one forward transform
+        per field differentiated, however often), their divergence in Fourier space."""
         g = self.grid_
         sx, sy = g.derivative_symbols(strain)
         mask = g.mask(strain)
         c = list(g.inverse(spectra) + self.base[:, None, None])
+        transforms: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+        def forward(f: np.ndarray) -> np.ndarray:
+            if id(f) not in transforms:  # the field is kept, so its id is not reused
+                transforms[id(f)] = (f, g.forward(f))
+            return transforms[id(f)][1]
 
         def dx(f: np.ndarray) -> np.ndarray:
-            return g.inverse(sx * g.forward(f))
+            return g.inverse(sx * forward(f))
 
         def dy(f: np.ndarray) -> np.ndarray:
-            return g.inverse(sy * g.forward(f))
+            return g.inverse(sy * forward(f))
 
-        out = g.forward(np.stack(self.equations.rhs(c, dx, dy)))
+        fluxes, rest = self.equations.fluxes(c, dx, dy)
+        out = np.empty_like(spectra)
+        for a, ((fx, fy), r) in enumerate(zip(fluxes, rest, strict=True)):
+            out[a] = -(sx * g.forward(fx) + sy * g.forward(fy))
+            if r is not None:
+                out[a] += g.forward(r)
         return out * mask / self.eps**2
 
     def blocks(self, strain: float) -> np.ndarray:
