@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
+from .closure import Closure
 from .taylor import TaylorCoefficients, taylor_coefficients
-from .transport import RadialDistribution, theta0
 
 
 @dataclass(frozen=True)
@@ -18,8 +19,9 @@ class BaseState:
         e: restitution coefficient.
         nu0: mean area fraction ν0.
         eps: dimensionless shear rate ε.
-        theta0: mean temperature, eq:theta0.
+        theta0: mean temperature, eq:theta0 (:meth:`Closure.theta0`).
         taylor: the Taylor coefficients of Appendix ap:Taylor.
+        closure: g(ν), the transport functions and the dissipation.
     """
 
     e: np.ndarray
@@ -27,6 +29,7 @@ class BaseState:
     eps: np.ndarray
     theta0: np.ndarray
     taylor: TaylorCoefficients
+    closure: Closure
 
     @classmethod
     def build(
@@ -34,17 +37,16 @@ class BaseState:
         e: np.ndarray,
         nu0: np.ndarray,
         eps: np.ndarray,
-        g: RadialDistribution,
-        kappa_form: str = "table",
+        closure: Closure,
     ) -> BaseState:
-        """Broadcast (e, ν0, ε), compute θ0 and the Taylor coefficients."""
+        """Broadcast (e, ν0, ε), compute θ0 and the Taylor coefficients of the closure."""
         e, nu0, eps = np.broadcast_arrays(
             np.asarray(e, float), np.asarray(nu0, float), np.asarray(eps, float)
         )
         if e.ndim == 0:  # one point: numpy scalars, far cheaper than 0-d arrays
             e, nu0, eps = e[()], nu0[()], eps[()]
-        th = theta0(nu0, e, g)
-        return cls(e, nu0, eps, th, taylor_coefficients(nu0, e, th, g, kappa_form))
+        th = closure.theta0(nu0, e)
+        return cls(e, nu0, eps, th, taylor_coefficients(nu0, e, th, closure), closure)
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -57,25 +59,24 @@ class BaseState:
         t = self.taylor
         return np.sqrt(2.0 * t.p0**2 / self.theta0 + self.nu0 * t.dp0)
 
+    @cached_property
+    def _cooling(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self.closure.linear_cooling(self)
+
     @property
     def c1(self) -> np.ndarray:
-        """c1 = η1 − √(2/π)(g0 + ν0 g1) θ0^{3/2}, below eq:L2."""
-        t = self.taylor
-        return t.eta1 - np.sqrt(2.0 / np.pi) * (t.g0 + self.nu0 * t.g1) * self.theta0**1.5
+        """c1 = η1 − √(2/π)(g0 + ν0 g1) θ0^{3/2}, below eq:L2 (the closure's dissipation)."""
+        return self.taylor.eta1 - self._cooling[0]
 
     @property
     def c2(self) -> np.ndarray:
-        """c2 = 2p0 − (3/4) ε² ν0 g0 θ0, below eq:L2."""
-        t = self.taylor
-        return 2.0 * t.p0 - 0.75 * self.eps**2 * self.nu0 * t.g0 * self.theta0
+        """c2 = 2p0 − (3/4) ε² ν0 g0 θ0, below eq:L2 (the closure's dissipation)."""
+        return 2.0 * self.taylor.p0 - self._cooling[1]
 
     @property
     def c3(self) -> np.ndarray:
-        """c3 = η0/(2θ0) − 3 ν0 g0 θ0^{1/2}/√(2π), below eq:L2."""
-        t = self.taylor
-        return t.eta0 / (2.0 * self.theta0) - 3.0 / np.sqrt(
-            2.0 * np.pi
-        ) * self.nu0 * t.g0 * np.sqrt(self.theta0)
+        """c3 = η0/(2θ0) − 3 ν0 g0 θ0^{1/2}/√(2π), below eq:L2 (the closure's dissipation)."""
+        return self.taylor.eta0 / (2.0 * self.theta0) - self._cooling[2]
 
     @property
     def r_a(self) -> np.ndarray:

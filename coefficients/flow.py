@@ -1,4 +1,4 @@
-"""`GranularShear`: one object from (e, ν0, ε, g) to every quantity of Sections 2–4.
+"""`GranularShear`: one object from (e, ν0, ε) and a closure to every quantity of Sections 2–4.
 
 Everything is vectorised: e, ν0 and ε may be arrays (broadcast together), and the closed forms
 then return arrays. Quantities are computed lazily and cached.
@@ -15,18 +15,17 @@ import numpy as np
 
 from . import amplitude, layering
 from .base_state import BaseState
+from .closure import Closure
 from .layering import Eigenvectors
 from .linear_operator import L0, L1, L2
 from .nonlayering import kelvin_mode_analytic, kelvin_mode_integrated
+from .radial import RadialDistribution
 from .taylor import TaylorCoefficients
 from .tdgl_coefficients import TDGLCoefficients
-from .transport import RADIAL_DISTRIBUTIONS, RadialDistribution
 from .validation import check_parameter, check_range, check_wavenumber
 
 Method = Literal["analytic", "numeric"]
 TDGLMethod = Literal["analytic", "numeric", "integrated"]
-
-#: Henderson's g(ν) (eq:radial) is only valid below this area fraction.
 
 
 class NoCriticalWavenumberError(ValueError):
@@ -72,12 +71,19 @@ class GranularShear:
     Args:
         e: restitution coefficient, 0 < e ≤ 1. It enters Table 1; θ0 follows the paper's
             hydrodynamic-limit scaling 1 − e² = ε² (eq:theta0), so e = 1 is allowed.
-        nu0: mean area fraction, 1e-12 ≤ ν0 < 0.7.
+        nu0: mean area fraction, 1e-12 ≤ ν0 < the top of g's range (0.7 for eq:radial,
+            :attr:`Closure.nu_max`).
         eps: dimensionless shear rate, 1e-6 ≤ ε ≤ 1 (ε = 2d/L).
         g: radial distribution function at contact: a name from
-            :data:`~coefficients.transport.RADIAL_DISTRIBUTIONS` ("henderson", eq:radial, the
-            default; "scaled-particle") or a callable written with arithmetic operators.
+            :data:`~coefficients.radial.RADIAL_DISTRIBUTIONS` ("henderson", eq:radial, the
+            default; "scaled-particle", "torquato", "luding") or a callable written with
+            arithmetic operators.
+        transport: "paper" (Table tab:subfunctions and eq:chi, default) or "garzo-dufty"
+            (Garzó & Dufty 1999 for disks, their cooling rate in place of χ).
         kappa_form: "table" (Table tab:subfunctions, default) or "appendix" (eq:kappa).
+
+    The three make :attr:`closure` (:class:`~coefficients.closure.Closure`), which every
+    later stage (and :mod:`hydro`) takes from here.
 
     Raises:
         ValueError: naming the parameter, its value and the valid range.
@@ -90,37 +96,36 @@ class GranularShear:
         eps: float | np.ndarray,
         *,
         g: str | RadialDistribution = "henderson",
+        transport: str = "paper",
         kappa_form: str = "table",
     ) -> None:
         self.e = check_parameter("e", e)
-        self.nu0 = check_parameter("nu0", nu0)
+        self.closure = Closure(g, transport, kappa_form)
+        self.nu0 = self.closure.check_nu0(nu0)
         self.eps = check_parameter("eps", eps)
-        if isinstance(g, str):
-            if g not in RADIAL_DISTRIBUTIONS:
-                msg = f"g = {g!r} is not one of {sorted(RADIAL_DISTRIBUTIONS)} or a callable"
-                raise ValueError(msg)
-            g = RADIAL_DISTRIBUTIONS[g]
-        elif not callable(g):
-            msg = f"g = {g!r} must be a name or a callable g(nu)"
-            raise TypeError(msg)
-        if kappa_form not in ("table", "appendix"):
-            msg = f"kappa_form = {kappa_form!r} is not one of 'table', 'appendix'"
-            raise ValueError(msg)
-        self.g: RadialDistribution = g
+        self.g: RadialDistribution = self.closure.g_function
         self.kappa_form = kappa_form
-        g0 = np.asarray(g(self.nu0), dtype=float)
+        self.transport = transport
+        g0 = np.asarray(self.g(self.nu0), dtype=float)
         if not np.all(np.isfinite(g0) & (g0 > 0)):
             msg = f"g(nu0) = {g0!r} must be finite and positive for nu0 = {self.nu0!r}"
             raise ValueError(msg)
 
     def __repr__(self) -> str:
-        return f"GranularShear(e={self.e!r}, nu0={self.nu0!r}, eps={self.eps!r})"
+        c, extra = self.closure, ""
+        if c.g != "henderson":
+            extra += f", g={c.g_name!r}"
+        if c.transport != "paper":
+            extra += f", transport={c.transport!r}"
+        if c.kappa_form != "table":
+            extra += f", kappa_form={c.kappa_form!r}"
+        return f"GranularShear(e={self.e!r}, nu0={self.nu0!r}, eps={self.eps!r}{extra})"
 
     # --- Section 2 and Appendices A, B -----------------------------------------------------
     @cached_property
     def base(self) -> BaseState:
         """The uniform shear state with θ0 and the Taylor coefficients."""
-        return BaseState.build(self.e, self.nu0, self.eps, self.g, self.kappa_form)
+        return BaseState.build(self.e, self.nu0, self.eps, self.closure)
 
     @property
     def shape(self) -> tuple[int, ...]:

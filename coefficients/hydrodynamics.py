@@ -3,8 +3,9 @@
 This module is a check on the paper's printed linear operator 𝓛(t) (Saitoh & Hayakawa 2011,
 eq:linearized). It is derived only from the field equations eq:hy1, eq:hy2, eq:hy4, the
 constitutive relations eq:stress, eq:heat, eq:chi, the deviatoric strain rate
-D'_ij = (∂_j v_i + ∂_i v_j − δ_ij ∇·v)/2, the transport functions of Table tab:subfunctions
-(transcribed in :mod:`coefficients.transport`) and the base temperature eq:theta0. No printed
+D'_ij = (∂_j v_i + ∂_i v_j − δ_ij ∇·v)/2, the transport functions and dissipation of a
+:class:`~coefficients.closure.Closure` (Table tab:subfunctions, transcribed in
+:mod:`coefficients.transport`, by default) and its base temperature (eq:theta0). No printed
 matrix of the paper is used.
 
 Method
@@ -73,23 +74,13 @@ to dividing by ν0.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 
+from .closure import DEFAULT, Closure
 from .jets import Jet
-from .transport import (
-    eta_star,
-    g_henderson,
-    kappa_star,
-    lambda_star,
-    p_star,
-    theta0,
-    theta0_unscaled,
-    xi_star,
-)
 
 __all__ = [
     "DISSIPATIONS",
@@ -108,7 +99,6 @@ __all__ = [
     "uniform_shear_state",
 ]
 
-RadialDistribution = Callable[[np.ndarray], np.ndarray]
 Number = np.ndarray | float
 
 NU, U, W, TH = range(4)
@@ -228,12 +218,9 @@ def _power(x: Dual | np.ndarray, exponent: float) -> Dual | np.ndarray:
 # Transport functions with exact ν-derivatives (Table tab:subfunctions)
 # --------------------------------------------------------------------------------------------
 def transport_with_derivatives(
-    nu: np.ndarray | float,
-    e: float,
-    g: RadialDistribution = g_henderson,
-    kappa_form: str = "table",
+    nu: np.ndarray | float, e: float, closure: Closure = DEFAULT
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Values and exact first ν-derivatives of the transport functions.
+    """Values and exact first ν-derivatives of the closure's functions.
 
     The derivatives are the first Taylor coefficients of Jets (:mod:`coefficients.jets`); no
     finite differences are involved.
@@ -241,22 +228,14 @@ def transport_with_derivatives(
     Args:
         nu: area fraction ν (array).
         e: restitution coefficient.
-        g: radial distribution function at contact (eq:radial by default).
-        kappa_form: ``"table"`` (Table tab:subfunctions) or ``"appendix"`` (eq:kappa).
+        closure: g(ν), transport functions and dissipation (the paper's by default).
 
     Returns:
-        Mapping name → (f(ν), f'(ν)) for ``p``, ``xi``, ``eta``, ``kappa``, ``lambda`` and
-        ``nu2g`` (ν²g(ν), the factor of χ in eq:chi).
+        Mapping name → (f(ν), f'(ν)) for every name of :attr:`Closure.names`: ``p``, ``xi``,
+        ``eta``, ``kappa``, ``lambda`` and the dissipation's (``nu2g`` = ν²g(ν), the factor of
+        χ in eq:chi; ``chi0``, ``chi1`` for Garzó & Dufty's).
     """
-    jet = Jet.variable(nu, 2)
-    jets = {
-        "p": p_star(jet, e, g),
-        "xi": xi_star(jet, e, g),
-        "eta": eta_star(jet, e, g),
-        "kappa": kappa_star(jet, e, g, kappa_form),
-        "lambda": lambda_star(jet, e, g),
-        "nu2g": jet * jet * g(jet),
-    }
+    jets = closure.series(Jet.variable(nu, 2), e)
     return {name: (np.asarray(f[0]), np.asarray(f[1])) for name, f in jets.items()}
 
 
@@ -281,8 +260,7 @@ def constitutive(
     grad_theta: tuple,
     *,
     e: float,
-    g: RadialDistribution = g_henderson,
-    kappa_form: str = "table",
+    closure: Closure = DEFAULT,
     dissipation: Dissipation = "paper",
     eps: float | None = None,
 ) -> tuple[list[list], list, Dual | np.ndarray]:
@@ -299,8 +277,7 @@ def constitutive(
         grad_w: (∂_x w, ∂_y w).
         grad_theta: (∂_x θ, ∂_y θ).
         e: restitution coefficient.
-        g: radial distribution function.
-        kappa_form: see :func:`transport_with_derivatives`.
+        closure: g(ν), transport functions and dissipation (:class:`Closure`).
         dissipation: prefactor of χ, ``"literal"`` (1 − e²) or ``"paper"`` (ε²), see
             :func:`dissipation_prefactor`.
         eps: shear rate ε (needed for ``dissipation="paper"``).
@@ -309,7 +286,7 @@ def constitutive(
         (P, q, χ) with P[i][j] = P_ij (i, j ∈ {x, y}), q[i] = q_i and χ.
     """
     nu_value = nu.v if isinstance(nu, Dual) else nu
-    tr = _compose(nu, transport_with_derivatives(nu_value, e, g, kappa_form))
+    tr = _compose(nu, transport_with_derivatives(nu_value, e, closure))
     grad_v = ((grad_u[0], grad_u[1]), (grad_w[0], grad_w[1]))  # grad_v[i][j] = ∂_j v_i
     div_v = grad_v[0][0] + grad_v[1][1]
     sqrt_theta = _power(theta, 0.5)
@@ -329,12 +306,8 @@ def constitutive(
         -tr["kappa"] * sqrt_theta * grad_theta[i] - tr["lambda"] * theta_32 * grad_nu[i]
         for i in range(2)
     ]
-    chi = (
-        dissipation_prefactor(e, eps, dissipation)
-        / (4.0 * np.sqrt(2.0 * np.pi))
-        * tr["nu2g"]
-        * sqrt_theta
-        * (4.0 * theta - 3.0 * np.sqrt(np.pi / 2.0) * sqrt_theta * div_v)
+    chi = closure.dissipation(
+        tr, theta, sqrt_theta, div_v, dissipation_prefactor(e, eps, dissipation)
     )
     return pressure, heat_flux, chi
 
@@ -348,8 +321,7 @@ def rhs(
     hess: np.ndarray,
     *,
     e: float,
-    g: RadialDistribution = g_henderson,
-    kappa_form: str = "table",
+    closure: Closure = DEFAULT,
     dissipation: Dissipation = "paper",
     eps: float | None = None,
 ) -> np.ndarray:
@@ -364,8 +336,7 @@ def rhs(
         grad: first derivatives, shape (2, 4, ...): grad[j, a] = ∂_j φ_a, j = x, y.
         hess: second derivatives, shape (3, 4, ...): (∂_xx, ∂_xy, ∂_yy) φ_a.
         e: restitution coefficient.
-        g: radial distribution function (eq:radial by default).
-        kappa_form: ``"table"`` or ``"appendix"`` form of κ*.
+        closure: g(ν), transport functions and dissipation (:class:`Closure`).
         dissipation: prefactor of χ (:func:`dissipation_prefactor`).
         eps: shear rate ε (needed for ``dissipation="paper"``).
 
@@ -392,8 +363,7 @@ def rhs(
         gradient(W),
         gradient(TH),
         e=e,
-        g=g,
-        kappa_form=kappa_form,
+        closure=closure,
         dissipation=dissipation,
         eps=eps,
     )
@@ -436,8 +406,7 @@ def rhs_packed(
     z: np.ndarray,
     *,
     e: float,
-    g: RadialDistribution = g_henderson,
-    kappa_form: str = "table",
+    closure: Closure = DEFAULT,
     dissipation: Dissipation = "paper",
     eps: float | None = None,
 ) -> np.ndarray:
@@ -449,8 +418,7 @@ def rhs_packed(
         np.reshape(z[4:12], (2, 4, *tail)),
         np.reshape(z[12:], (3, 4, *tail)),
         e=e,
-        g=g,
-        kappa_form=kappa_form,
+        closure=closure,
         dissipation=dissipation,
         eps=eps,
     )
@@ -460,13 +428,14 @@ def base_temperature(
     nu0: np.ndarray | float,
     e: float,
     eps: float,
-    g: RadialDistribution = g_henderson,
+    closure: Closure = DEFAULT,
     dissipation: Dissipation = "paper",
 ) -> np.ndarray | float:
     """Mean granular temperature θ0 of eq:theta0 for either dissipation convention.
 
     ``"literal"`` reads eq:theta0 with e and ε independent; ``"paper"`` is its hydrodynamic
-    limit 1 − e² = ε² (:func:`coefficients.transport.theta0`, independent of ε).
+    limit 1 − e² = ε² (:meth:`Closure.theta0`, independent of ε). Below, for the paper's
+    closure; another closure balances the same heating against its own χ.
 
     θ0 = √(π/2) ε² η*(ν0)/((1 − e²) ν0² g(ν0)): the viscous heating −P:∇v = η*θ0^{1/2}ε²/2
     balances the dissipation χ = (1 − e²) ν0² g θ0^{3/2}/√(2π) of eq:chi (the self-check
@@ -477,16 +446,16 @@ def base_temperature(
         nu0: mean area fraction ν0.
         e: restitution coefficient (e < 1).
         eps: shear rate ε.
-        g: radial distribution function.
+        closure: g(ν), transport functions and dissipation (:class:`Closure`).
         dissipation: the prefactor of χ (:func:`dissipation_prefactor`).
 
     Returns:
         θ0.
     """
     if dissipation == "paper":
-        return theta0(nu0, e, g)
+        return closure.theta0(nu0, e)
     dissipation_prefactor(e, eps, dissipation)  # validates the name
-    return theta0_unscaled(nu0, e, eps, g)
+    return closure.theta0_literal(nu0, e, eps)
 
 
 def uniform_shear_state(
@@ -494,7 +463,7 @@ def uniform_shear_state(
     e: float,
     nu0: float,
     eps: float,
-    g: RadialDistribution = g_henderson,
+    closure: Closure = DEFAULT,
     y: float = 0.0,
     dissipation: Dissipation = "paper",
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -504,14 +473,14 @@ def uniform_shear_state(
         e: restitution coefficient.
         nu0: mean area fraction.
         eps: dimensionless shear rate ε.
-        g: radial distribution function.
+        closure: g(ν), transport functions and dissipation (:class:`Closure`).
         y: height of the point (u0 = εy there).
         dissipation: the prefactor of χ (:func:`dissipation_prefactor`), which sets θ0.
 
     Returns:
         (φ0, ∇φ0, ∇∇φ0) with shapes (4,), (2, 4), (3, 4); only ∂_y u0 = ε is non-zero.
     """
-    phi = np.array([nu0, eps * y, 0.0, float(base_temperature(nu0, e, eps, g, dissipation))])
+    phi = np.array([nu0, eps * y, 0.0, float(base_temperature(nu0, e, eps, closure, dissipation))])
     grad = np.zeros((2, 4))
     grad[1, U] = eps
     return phi, grad, np.zeros((3, 4))
@@ -531,8 +500,7 @@ def jacobian_blocks(
     e: float,
     nu0: float,
     eps: float,
-    g: RadialDistribution = g_henderson,
-    kappa_form: str = "table",
+    closure: Closure = DEFAULT,
     rel_step: float = 1e-3,
     y: float = 0.0,
     remove_advection: bool = True,
@@ -547,8 +515,7 @@ def jacobian_blocks(
         e: restitution coefficient.
         nu0: mean area fraction ν0.
         eps: shear rate ε.
-        g: radial distribution function.
-        kappa_form: ``"table"`` or ``"appendix"`` κ*.
+        closure: g(ν), transport functions and dissipation (:class:`Closure`).
         rel_step: relative step h.
         y: height of the expansion point (u0 = εy).
         remove_advection: drop the explicit −u0 ∂_x term (cancelled by the Kelvin wavevector,
@@ -560,7 +527,7 @@ def jacobian_blocks(
         ``"yy"`` = ∂F/∂(∂_{xx,xy,yy}φ); entry [a, b] = ∂F_a/∂(· φ_b).
     """
     phi0, grad0, hess0 = uniform_shear_state(
-        e=e, nu0=nu0, eps=eps, g=g, y=y, dissipation=dissipation
+        e=e, nu0=nu0, eps=eps, closure=closure, y=y, dissipation=dissipation
     )
     z0 = pack_arguments(phi0, grad0, hess0)
     h = rel_step * _step_scales(phi0)
@@ -571,8 +538,7 @@ def jacobian_blocks(
     f = rhs_packed(
         z0[:, None] + dz.T,
         e=e,
-        g=g,
-        kappa_form=kappa_form,
+        closure=closure,
         dissipation=dissipation,
         eps=eps,
     )
@@ -594,8 +560,7 @@ def linearized_operator(
     e: float,
     nu0: float,
     eps: float,
-    g: RadialDistribution = g_henderson,
-    kappa_form: str = "table",
+    closure: Closure = DEFAULT,
     rel_step: float = 1e-3,
     imag_tol: float = 1e-9,
     dissipation: Dissipation = "paper",
@@ -615,8 +580,7 @@ def linearized_operator(
         e: restitution coefficient.
         nu0: mean area fraction.
         eps: shear rate ε.
-        g: radial distribution function.
-        kappa_form: ``"table"`` or ``"appendix"`` κ*.
+        closure: g(ν), transport functions and dissipation (:class:`Closure`).
         rel_step: relative finite-difference step.
         imag_tol: tolerance on max|Im 𝓛| relative to max|𝓛| (ValueError above it).
         dissipation: the prefactor of χ (:func:`dissipation_prefactor`); ``"paper"`` gives
@@ -630,8 +594,7 @@ def linearized_operator(
         e=e,
         nu0=nu0,
         eps=eps,
-        g=g,
-        kappa_form=kappa_form,
+        closure=closure,
         rel_step=rel_step,
         dissipation=dissipation,
     )
@@ -656,7 +619,7 @@ def sound_speed_squared(
     e: float,
     nu0: float,
     eps: float,
-    g: RadialDistribution = g_henderson,
+    closure: Closure = DEFAULT,
     dissipation: Dissipation = "paper",
 ) -> float:
     """Adiabatic sound speed² of the ideal (dissipationless) equations about (ν0, θ0).
@@ -668,12 +631,12 @@ def sound_speed_squared(
         e: restitution coefficient.
         nu0: area fraction.
         eps: shear rate (only through θ0, eq:theta0).
-        g: radial distribution function.
+        closure: g(ν), transport functions and dissipation (:class:`Closure`).
         dissipation: the prefactor of χ, which sets θ0 (:func:`dissipation_prefactor`).
 
     Returns:
         c².
     """
-    th0 = float(base_temperature(nu0, e, eps, g, dissipation))
-    p, dp = (float(c) for c in transport_with_derivatives(nu0, e, g)["p"])
+    th0 = float(base_temperature(nu0, e, eps, closure, dissipation))
+    p, dp = (float(c) for c in transport_with_derivatives(nu0, e, closure)["p"])
     return th0 * (dp + 2.0 * p * p / nu0**2)

@@ -8,9 +8,9 @@ The definitions eq:Tg–eq:Tdkappa expand, in powers of the density perturbation
 
 where ν⁻¹ is the full 1/ν (the momentum and energy equations are divided by ν). The printed
 closed forms (eq:Tg1234, eq:p'_0, …) confirm this reading; they are tested against the values
-computed here. The expansions are evaluated on :class:`~coefficients.jets.Jet` series, so any
-radial distribution function written with arithmetic operators is supported, and every
-coefficient is exact to round-off.
+computed here. The expansions are evaluated on :class:`~coefficients.jets.Jet` series of the
+functions of a :class:`~coefficients.closure.Closure` (Table 1's or Garzó & Dufty's, with any
+g(ν) written with arithmetic operators), and every coefficient is exact to round-off.
 """
 
 from __future__ import annotations
@@ -19,15 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .closure import Closure
 from .jets import Jet
-from .transport import (
-    RadialDistribution,
-    eta_star,
-    kappa_star,
-    lambda_star,
-    p_star,
-    xi_star,
-)
 
 #: Truncation order of the jets: p'_3 needs the fourth derivative of p*, i.e. g up to g_4.
 JET_ORDER = 5
@@ -71,8 +64,7 @@ def taylor_coefficients(
     nu0: np.ndarray,
     e: np.ndarray,
     theta0: np.ndarray,
-    g: RadialDistribution,
-    kappa_form: str = "table",
+    closure: Closure,
 ) -> TaylorCoefficients:
     """Evaluate eq:Tg–eq:Tdkappa at ν0 exactly, by truncated-series arithmetic.
 
@@ -80,8 +72,7 @@ def taylor_coefficients(
         nu0: mean area fraction ν0 (array).
         e: restitution coefficient (array broadcasting with ``nu0``).
         theta0: mean temperature θ0 of eq:theta0.
-        g: radial distribution function at contact, written with arithmetic operators.
-        kappa_form: ``"table"`` or ``"appendix"`` form of κ* (docs/errata.md item 2).
+        closure: g(ν) and the transport functions (:class:`~coefficients.closure.Closure`).
 
     Returns:
         The named coefficients.
@@ -94,21 +85,13 @@ def taylor_coefficients(
         """f/ν with the full ν, at the order of f."""
         return f / (nu if f.order == JET_ORDER else nu_short)
 
-    gj = g(nu)
-
-    def g_once(x: Jet) -> Jet:
-        """g, evaluated once on ν (every transport function asks for it)."""
-        return gj if x is nu else g(x)
-
-    pj = p_star(nu, e, g_once)
-    xij = xi_star(nu, e, g_once)
-    etaj = eta_star(nu, e, g_once)
-    kappaj = kappa_star(nu, e, g_once, kappa_form)
-    p, dp = per_nu(pj), per_nu(pj.derivative())
-    xi, dxi = per_nu(xij), per_nu(xij.derivative())
-    eta, deta = per_nu(etaj), per_nu(etaj.derivative())
-    kappa, dkappa = per_nu(kappaj), per_nu(kappaj.derivative())
-    lam = per_nu(lambda_star(nu, e, g_once))
+    jets = closure.series(nu, e)
+    gj = closure.g_function(nu)
+    p, dp = per_nu(jets["p"]), per_nu(jets["p"].derivative())
+    xi, dxi = per_nu(jets["xi"]), per_nu(jets["xi"].derivative())
+    eta, deta = per_nu(jets["eta"]), per_nu(jets["eta"].derivative())
+    kappa, dkappa = per_nu(jets["kappa"]), per_nu(jets["kappa"].derivative())
+    lam = per_nu(jets["lambda"])
     return TaylorCoefficients(
         g0=gj[0],
         g1=gj[1],

@@ -1,48 +1,37 @@
-"""Transport functions of Table tab:subfunctions and the radial distribution function g(ν).
+"""Transport functions of Table tab:subfunctions (the paper's closure, ``transport="paper"``).
 
 Every function here is written once with ``+ - * / **`` only, so that it evaluates equally on
 numpy arrays and on :class:`~coefficients.jets.Jet` Taylor series (which is how Appendix
 ap:Taylor's coefficients are obtained exactly). The restitution coefficient ``e`` may be an
-array broadcasting against ν.
+array broadcasting against ν. The contact values g(ν) live in :mod:`coefficients.radial`
+(re-exported here).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
 from .jets import Jet
+from .radial import RADIAL_DISTRIBUTIONS, RadialDistribution, g_henderson, g_scaled_particle
+
+__all__ = [
+    "RADIAL_DISTRIBUTIONS",
+    "RadialDistribution",
+    "eta_star",
+    "g_henderson",
+    "g_scaled_particle",
+    "kappa_star",
+    "lambda_star",
+    "p_star",
+    "theta0",
+    "theta0_unscaled",
+    "xi_star",
+]
 
 Value = np.ndarray | float | Jet
-RadialDistribution = Callable[[Value], Value]
 
 SQRT_2PI = np.sqrt(2.0 * np.pi)
 SQRT_PI_2 = np.sqrt(np.pi / 2.0)
-
-
-def g_henderson(nu: Value) -> Value:
-    """Henderson's contact value for hard disks, eq:radial: g = (1 − 7ν/16)/(1 − ν)².
-
-    Valid for ν < 0.7 (the paper's default). Equivalent to the equation of state
-    Z = (1 + ν²/8)/(1 − ν)² through Z = 1 + 2νg.
-    """
-    return (1.0 - 7.0 * nu / 16.0) / (1.0 - nu) ** 2
-
-
-def g_scaled_particle(nu: Value) -> Value:
-    """Scaled-particle theory for hard disks: g = (1 − ν/2)/(1 − ν)².
-
-    Helfand, Frisch & Lebowitz, J. Chem. Phys. 34, 1037 (1961): Z = 1/(1 − ν)², with
-    Z = 1 + 2νg. A published alternative to :func:`g_henderson`, slightly larger at contact.
-    """
-    return (1.0 - nu / 2.0) / (1.0 - nu) ** 2
-
-
-RADIAL_DISTRIBUTIONS: dict[str, RadialDistribution] = {
-    "henderson": g_henderson,
-    "scaled-particle": g_scaled_particle,
-}
 
 
 def p_star(nu: Value, e: np.ndarray | float, g: RadialDistribution) -> Value:

@@ -28,8 +28,9 @@ from .steady import PARAMETERS, Setting, StateSummary, SteadyLayers, growth_rate
 
 ONSET_SAMPLES = 41
 """Parameter values at which the growth rate is sampled to bracket its zeros."""
-CLOSE_TO_ONE = 0.999
-"""A branch whose layer reaches this ν_max has run into the pole of g(ν) at ν = 1."""
+CLOSE_TO_POLE = 1e-3
+"""A branch whose layer comes this close to the pole of g(ν) (ν = 1 for eq:radial) has run
+into it."""
 
 
 @dataclass(frozen=True)
@@ -167,18 +168,18 @@ class LayerBranch:
 
     @property
     def message(self) -> str:
-        """Why the continuation ended (and, where the layer approached ν = 1, that g(ν)'s
-        divergence there is what ended it)."""
-        last = self._last
+        """Why the continuation ended (and, where the layer approached the pole of g(ν), that
+        g's divergence there is what ended it)."""
+        last, closure = self._last, self.setting.closure
         if (
             last is not None
-            and last.summary.nu_max > CLOSE_TO_ONE
+            and last.summary.nu_max > closure.pole - CLOSE_TO_POLE
             and "underflow" in self._run.message
         ):
             return (
                 f"{self._run.message}; there ν_max = {last.summary.nu_max:.6f} and θ_min/θ0 = "
-                f"{last.summary.theta_min:.2g}: the layer approaches ν = 1, where g(ν) "
-                "(eq:radial) diverges, so the closure ends the branch"
+                f"{last.summary.theta_min:.2g}: the layer approaches ν = {closure.pole:.4g}, "
+                f"where g(ν) ({closure.g_name}) diverges, so the closure ends the branch"
             )
         return self._run.message
 

@@ -48,7 +48,7 @@ def pressure_cubic(dns: LayeringDNS) -> PressureCubic:
     def cubic(x: np.ndarray) -> np.ndarray:
         nu = Jet([dns.nu0 * base, x[0], 0.0, 0.0])
         theta = Jet([dns.theta0 * base, x[3], 0.0, 0.0])
-        p = transport(nu, dns.e, flow.g, flow.kappa_form)["p"]
+        p = transport(nu, dns.e, dns.closure)["p"]
         return 6.0 * np.broadcast_to(
             (-(1.0 / nu) * dns.grid.derivative(p * theta)).c[3], base.shape
         )

@@ -57,7 +57,7 @@ class LayeringDNS:
 
     Args:
         flow: the parameter point (a scalar :class:`~coefficients.GranularShear`); its e, ν0,
-            ε, g and κ* form are used, and its θ0 for ``dissipation="paper"``.
+            ε and closure (``flow.closure``: g, transport functions, dissipation) are used.
         wavelengths: number of layering wavelengths in the box (≥ 1).
         points: number of grid points N (even, ≥ 8·wavelengths so that the cubic
             interactions of the critical mode are resolved). The dense Jacobian has (4N)²
@@ -112,15 +112,17 @@ class LayeringDNS:
         self.q = q
         self.dissipation = dissipation
         self.e, self.nu0, self.eps = float(flow.e), float(flow.nu0), float(flow.eps)
-        self.theta0 = float(base_temperature(self.nu0, self.e, self.eps, flow.g, dissipation))
+        self.closure = flow.closure
+        self.theta0 = float(
+            base_temperature(self.nu0, self.e, self.eps, self.closure, dissipation)
+        )
         self.grid = PeriodicGrid(self.points, self.wavelengths * 2.0 * np.pi / (self.eps * q))
         self.equations = FluxForm(
             self.grid,
             self.e,
             self.eps,
             float(dissipation_prefactor(self.e, self.eps, dissipation)),
-            flow.g,
-            flow.kappa_form,
+            self.closure,
         )
         self._landau: LandauCoefficients | None = None
 

@@ -4,8 +4,9 @@ State: the conservative fields c = (ν, m, n, E) with m = ν(u − εy), n = νw
 in the sheared frame. With P, q, χ of eq:stress, eq:heat, eq:chi at ∂x = 0,
 
     P_xy = −η*θ^{1/2} ∂_y u / 2,        P_yy = p*θ − (ξ* + η*/2) θ^{1/2} ∂_y w,
-    q_y  = −κ*θ^{1/2} ∂_y θ − λ*θ^{3/2} ∂_y ν,
-    χ    = D_χ/(4√(2π)) ν²g θ^{1/2} [4θ − 3√(π/2) θ^{1/2} ∂_y w],     ∂_y u = ε + ∂_y(m/ν),
+    q_y  = −κ*θ^{1/2} ∂_y θ − λ*θ^{3/2} ∂_y ν,                         ∂_y u = ε + ∂_y(m/ν),
+    χ    = D_χ/(4√(2π)) ν²g θ^{1/2} [4θ − 3√(π/2) θ^{1/2} ∂_y w]       (eq:chi; another
+           closure's χ = D_χ[χ0*θ^{3/2} − χ1*θ ∂_y w], coefficients.closure),
 
 the equations read (eq:hy1; eq:hy2, x and y; eq:hy4 with eq:hy1 folded in)
 
@@ -31,40 +32,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from coefficients.closure import Closure
 from coefficients.jets import Jet
-from coefficients.transport import (
-    RadialDistribution,
-    eta_star,
-    kappa_star,
-    lambda_star,
-    p_star,
-    xi_star,
-)
 
 from .grid import PeriodicGrid
 
 Field = np.ndarray | Jet
-SQRT_2PI = np.sqrt(2.0 * np.pi)
-SQRT_PI_2 = np.sqrt(np.pi / 2.0)
-NAMES = ("p", "xi", "eta", "kappa", "lambda", "nu2g")
 
 
-def _lambda_of_array(nu: np.ndarray, e: float, g: RadialDistribution) -> np.ndarray:
-    """λ*(ν) on an array: Table 1's d(ν²g)/dν from a first-order jet with array coefficients."""
-    return lambda_star(Jet([nu, np.ones_like(nu)]), e, g)[0]
-
-
-def _taylor(nu0: np.ndarray, order: int, e: float, g: RadialDistribution, form: str) -> dict:
-    """Taylor coefficients at ν0 (an array) of the six transport functions, up to `order`."""
-    var = Jet.variable(nu0, order)
-    return {
-        "p": p_star(var, e, g),
-        "xi": xi_star(var, e, g),
-        "eta": eta_star(var, e, g),
-        "kappa": kappa_star(var, e, g, form),
-        "lambda": lambda_star(Jet.variable(nu0, order + 1), e, g),
-        "nu2g": var * var * g(var),
-    }
+def _taylor(nu0: np.ndarray, order: int, e: float, closure: Closure) -> dict[str, Jet]:
+    """Taylor coefficients at ν0 (an array) of the closure's functions, up to `order` (λ*'s
+    from a jet one order longer)."""
+    series = closure.series(Jet.variable(nu0, order + 1), e)
+    return {name: f.truncate(order) for name, f in series.items()}
 
 
 def _compose(series: Jet, delta: Jet) -> Jet:
@@ -75,10 +55,9 @@ def _compose(series: Jet, delta: Jet) -> Jet:
     return out
 
 
-def transport(
-    nu: Field, e: float, g: RadialDistribution, kappa_form: str = "table"
-) -> dict[str, Field]:
-    """p*, ξ*, η*, κ*, λ* (Table tab:subfunctions) and ν²g at ν (array or amplitude series).
+def transport(nu: Field, e: float, closure: Closure) -> dict[str, Field]:
+    """p*, ξ*, η*, κ*, λ* and the dissipation's functions of the closure (Table
+    tab:subfunctions and ν²g for the paper's) at ν (array or amplitude series).
 
     For a series ν(s) = ν(0) + δ(s), each function is the composition of its exact Taylor
     series at ν(0) (computed by :class:`~coefficients.jets.Jet`) with δ, so that λ*'s
@@ -87,16 +66,9 @@ def transport(
     if isinstance(nu, Jet):
         base = np.asarray(nu.c[0])
         delta = Jet([0.0, *nu.c[1:]])
-        table = _taylor(base, nu.order, e, g, kappa_form)
-        return {name: _compose(table[name], delta) for name in NAMES}
-    return {
-        "p": p_star(nu, e, g),
-        "xi": xi_star(nu, e, g),
-        "eta": eta_star(nu, e, g),
-        "kappa": kappa_star(nu, e, g, kappa_form),
-        "lambda": _lambda_of_array(nu, e, g),
-        "nu2g": nu * nu * g(nu),
-    }
+        table = _taylor(base, nu.order, e, closure)
+        return {name: _compose(table[name], delta) for name in closure.names}
+    return closure.values(nu, e)
 
 
 @dataclass(frozen=True)
@@ -108,16 +80,14 @@ class FluxForm:
         e: restitution coefficient (Table tab:subfunctions, and D_χ = 1 − e² if literal).
         eps: shear rate ε.
         chi_prefactor: D_χ of eq:chi (ε² or 1 − e²).
-        g: radial distribution function at contact.
-        kappa_form: "table" or "appendix" κ*.
+        closure: g(ν), transport functions and dissipation (:class:`Closure`).
     """
 
     grid: PeriodicGrid
     e: float
     eps: float
     chi_prefactor: float
-    g: RadialDistribution
-    kappa_form: str = "table"
+    closure: Closure
 
     def primitive(self, c: list[Field]) -> list[Field]:
         """(ν, u − εy, w, θ) from (ν, m, n, E)."""
@@ -129,20 +99,14 @@ class FluxForm:
         """P_xy, P_yy, q_y, χ and the gradients ∂_y u, ∂_y w at the state c."""
         d = self.grid.derivative
         nu, u, w, theta = self.primitive(c)
-        tr = transport(nu, self.e, self.g, self.kappa_form)
+        tr = transport(nu, self.e, self.closure)
         du = d(u) + self.eps
         dw = d(w)
         sqrt_theta = theta**0.5
         p_xy = -0.5 * tr["eta"] * sqrt_theta * du
         p_yy = tr["p"] * theta - (tr["xi"] + 0.5 * tr["eta"]) * sqrt_theta * dw
         q_y = -tr["kappa"] * sqrt_theta * d(theta) - tr["lambda"] * theta * sqrt_theta * d(nu)
-        chi = (
-            self.chi_prefactor
-            / (4.0 * SQRT_2PI)
-            * tr["nu2g"]
-            * sqrt_theta
-            * (4.0 * theta - 3.0 * SQRT_PI_2 * sqrt_theta * dw)
-        )
+        chi = self.closure.dissipation(tr, theta, sqrt_theta, dw, self.chi_prefactor)
         return {"p_xy": p_xy, "p_yy": p_yy, "q_y": q_y, "chi": chi, "du": du, "dw": dw, "w": w}
 
     def rhs(self, c: list[Field]) -> list[Field]:

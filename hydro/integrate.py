@@ -18,8 +18,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from coefficients.validation import NU_MAX
-
 from .blas import one_blas_thread
 from .dns import LayeringDNS, dense_memory
 from .reduction import slow_manifold
@@ -56,7 +54,8 @@ class DNSRun:
         status: "steady" (end state reached), "tau_end", "nu_max" (max ν crossed the bound,
             stopped there with the state kept) or "failed" (integrator failure, message).
         message: one line saying what happened, including whether ν left g's validity.
-        outside_validity: max ν exceeded the top of g(ν)'s range (eq:radial) at some output.
+        outside_validity: max ν exceeded the top of g(ν)'s range (the closure's
+            :attr:`~coefficients.closure.Closure.nu_max`; 0.7 for eq:radial) at some output.
         stats: integrator counters and wall time.
     """
 
@@ -109,7 +108,8 @@ def run(
             is added, so no fast sound wave is excited).
         tau_end: final slow time τ > 0.
         nu_max: stop (status "nu_max", state kept) when max ν reaches it; default the top of
-            g(ν)'s range, 0.7; ``None`` goes on and flags the result as outside validity.
+            g(ν)'s range (``dns.closure.nu_max``: 0.7 for eq:radial, the pole for Torquato's
+            and Luding's g); ``None`` goes on and flags the result as outside validity.
         rtol: relative tolerance of Radau on the deviation δ (absolute tolerance scaled to the
             initial amplitude).
         outputs: number of equispaced output times.
@@ -134,8 +134,9 @@ def run(
     amplitude = _check_positive("amplitude", amplitude)
     tau_end = _check_positive("tau_end", tau_end)
     rtol = _check_positive("rtol", rtol)
+    top = dns.closure.nu_max
     if nu_max is _DEFAULT:
-        nu_max = NU_MAX
+        nu_max = top
     if nu_max is not None:
         nu_max = _check_positive("nu_max", nu_max)
         if nu_max <= dns.nu0:
@@ -206,22 +207,25 @@ def run(
     rates = [dns.amplitude_rate(z) / a for z, a in zip(states, amps, strict=True)]
     growth = np.real(rates)
     nu_hi = prims[:, 0].max(axis=1)
-    outside = bool(np.any(nu_hi > NU_MAX))
+    outside = bool(np.any(nu_hi > top))
     names = ["nu_max", "steady"] if nu_max is not None else ["steady"]
     if not sol.success:
         status, message = "failed", f"Radau failed at τ = {sol.t[-1]:.6g}: {sol.message}"
     elif stopped:
         status = names[stopped[0]]
         message = (
-            f"max ν reached nu_max = {nu_max} at τ = {taus[-1]:.6g}: beyond it g(ν) "
-            "(eq:radial) is outside its range; state kept"
+            f"max ν reached nu_max = {nu_max:.6g} at τ = {taus[-1]:.6g}: beyond it g(ν) "
+            f"({dns.closure.g_name}) is outside its range; state kept"
             if status == "nu_max"
             else f"steady end state at τ = {taus[-1]:.6g} (relative rate < {steady_tol}·|σ|)"
         )
     else:
         status, message = "tau_end", f"reached τ = {tau_end:.6g}"
     if outside:
-        message += f"; max ν = {nu_hi.max():.4f} > {NU_MAX}: outside the closure's validity"
+        message += (
+            f"; max ν = {nu_hi.max():.4f} > {top:.4g}: outside the closure's validity "
+            f"({dns.closure.label})"
+        )
     final = prims[-1]
     return DNSRun(
         tau=np.array(taus),

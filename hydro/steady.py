@@ -36,8 +36,7 @@ from functools import cached_property
 import numpy as np
 import scipy.linalg
 
-from coefficients import GranularShear
-from coefficients.validation import NU_MAX
+from coefficients import Closure, GranularShear
 from continuation import Problem
 
 from .dns import LayeringDNS, dense_memory
@@ -64,8 +63,9 @@ class Setting:
         points: grid points N (even).
         mode: the box's Fourier mode m whose layers are followed (m layers, k = 2πm/L).
         g: radial distribution function (a name of
-            :data:`~coefficients.transport.RADIAL_DISTRIBUTIONS`).
+            :data:`~coefficients.radial.RADIAL_DISTRIBUTIONS`).
         kappa_form: "table" or "appendix".
+        transport: "paper" (default) or "garzo-dufty" (:class:`~coefficients.Closure`).
         dissipation: "paper" (default) or "literal" (:mod:`hydro.dns`).
     """
 
@@ -78,6 +78,7 @@ class Setting:
     g: str = "henderson"
     kappa_form: str = "table"
     dissipation: str = "paper"
+    transport: str = "paper"
 
     def at(self, parameter: str, value: float) -> Setting:
         """The same setting with ``parameter`` set to ``value``."""
@@ -87,6 +88,11 @@ class Setting:
         return replace(self, **{parameter: float(value)})
 
     @property
+    def closure(self) -> Closure:
+        """The closure of this setting (g, transport functions, dissipation)."""
+        return Closure(self.g, self.transport, self.kappa_form)
+
+    @property
     def q(self) -> float:
         """The scaled wave number of the box's mode m, q = 2πm/(εL)."""
         return 2.0 * np.pi * self.mode / (self.eps * self.box)
@@ -94,7 +100,12 @@ class Setting:
     def dns(self) -> LayeringDNS:
         """The discretisation of this setting (box mode m as its critical mode)."""
         flow = GranularShear(
-            e=self.e, nu0=self.nu0, eps=self.eps, g=self.g, kappa_form=self.kappa_form
+            e=self.e,
+            nu0=self.nu0,
+            eps=self.eps,
+            g=self.g,
+            transport=self.transport,
+            kappa_form=self.kappa_form,
         )
         return LayeringDNS(flow, self.mode, self.points, q=self.q, dissipation=self.dissipation)
 
@@ -281,7 +292,8 @@ class StateSummary:
         nu_max, nu_min: extrema of the area fraction.
         theta_min: smallest temperature over θ0.
         shear_min, shear_max: extrema of the local shear rate ∂_y u over ε.
-        outside_validity: ν_max above the top of g(ν)'s range (eq:radial, ν < 0.7).
+        outside_validity: ν_max above the top of g(ν)'s range (the closure's
+            :attr:`~coefficients.closure.Closure.nu_max`; eq:radial: ν < 0.7).
     """
 
     amplitude: float
@@ -304,5 +316,5 @@ def summarize(dns: LayeringDNS, z: np.ndarray) -> StateSummary:
         theta_min=float(theta.min() / dns.theta0),
         shear_min=float(shear.min()),
         shear_max=float(shear.max()),
-        outside_validity=bool(nu.max() > NU_MAX),
+        outside_validity=bool(nu.max() > dns.closure.nu_max),
     )

@@ -13,7 +13,7 @@ from functools import partial
 import numpy as np
 import pytest
 
-from coefficients import hydrodynamics
+from coefficients import Closure, hydrodynamics
 from coefficients.hydrodynamics import transport_with_derivatives
 from coefficients.transport import g_henderson, g_scaled_particle
 
@@ -40,7 +40,7 @@ ELASTIC = {"e": float(np.sqrt(1.0 - EPS_SMALL**2)), "nu0": 0.3, "eps": EPS_SMALL
 
 def _heating_scale(e: float, nu0: float, eps: float) -> float:
     """Size of the viscous-heating term (2/ν0) η* θ0^{1/2} ε²/2 of the θ-equation."""
-    th0 = float(base_temperature(nu0, e, eps, g_henderson))
+    th0 = float(base_temperature(nu0, e, eps))
     eta = float(transport_with_derivatives(nu0, e)["eta"][0])
     return eta * np.sqrt(th0) * eps**2 / nu0
 
@@ -54,8 +54,9 @@ def _heating_scale(e: float, nu0: float, eps: float) -> float:
 def test_base_state_is_stationary(e, nu0, eps, g, kappa_form):
     scale = _heating_scale(e, nu0, eps)
     for y in (0.0, 3.7):
-        phi, grad, hess = uniform_shear_state(e=e, nu0=nu0, eps=eps, g=g, y=y)
-        f = rhs(phi, grad, hess, e=e, g=g, kappa_form=kappa_form)
+        closure = Closure(g, kappa_form=kappa_form)
+        phi, grad, hess = uniform_shear_state(e=e, nu0=nu0, eps=eps, closure=closure, y=y)
+        f = rhs(phi, grad, hess, e=e, closure=closure)
         assert np.max(np.abs(f)) < 1e-13 * scale
 
 
@@ -95,7 +96,7 @@ def test_complex_jacobian_has_expected_phase_pattern():
 def test_k_zero_structure():
     e, nu0, eps = PAPER["e"], PAPER["nu0"], PAPER["eps"]
     op = linearized_operator(0.0, 0.0, **PAPER)
-    th0 = float(base_temperature(nu0, e, eps, g_henderson))
+    th0 = float(base_temperature(nu0, e, eps))
     tr = transport_with_derivatives(nu0, e)
     eta, deta = tr["eta"]
     nu2g, dnu2g = tr["nu2g"]
@@ -234,7 +235,7 @@ def _modes(k: float) -> tuple[np.ndarray, float, float]:
     lam = np.linalg.eigvals(op)
     return (
         lam,
-        float(base_temperature(ELASTIC["nu0"], ELASTIC["e"], ELASTIC["eps"], g_henderson)),
+        float(base_temperature(ELASTIC["nu0"], ELASTIC["e"], ELASTIC["eps"])),
         op,
     )
 
@@ -344,7 +345,7 @@ def _hand_operator(kx, ky, e, nu0, eps, kappa_form="table"):
     """𝓛 derived by hand (see the docstring of test_hand_linearisation)."""
     th = float(base_temperature(nu0, e, eps))
     s = np.sqrt(th)
-    tr = transport_with_derivatives(nu0, e, kappa_form=kappa_form)
+    tr = transport_with_derivatives(nu0, e, Closure(kappa_form=kappa_form))
     p, dp = tr["p"]
     eta, deta = tr["eta"]
     xi = tr["xi"][0]
@@ -397,7 +398,8 @@ def test_hand_linearisation(e, nu0, eps, kappa_form):
     the u-equation.
     """
     for kx, ky in [(0.3, 0.7), (-1.1, 0.4), (0.0, 2.0), (0.5, -3.0)]:
-        num = linearized_operator(kx, ky, e=e, nu0=nu0, eps=eps, kappa_form=kappa_form)
+        closure = Closure(kappa_form=kappa_form)
+        num = linearized_operator(kx, ky, e=e, nu0=nu0, eps=eps, closure=closure)
         hand = _hand_operator(kx, ky, e, nu0, eps, kappa_form)
         np.testing.assert_allclose(num, hand, rtol=1e-9, atol=1e-12 * np.max(np.abs(hand)))
 

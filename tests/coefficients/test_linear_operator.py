@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from coefficients import GranularShear
+from coefficients import Closure, GranularShear
 from coefficients.base_state import BaseState
 from coefficients.hydrodynamics import linearized_operator
 from coefficients.transport import g_henderson, theta0_unscaled
@@ -43,14 +43,14 @@ def test_printed_L0_off_the_hydrodynamic_line():
     """
     e, nu0, eps = 0.99, 0.4, 0.01
     flow = GranularShear(e=e, nu0=nu0, eps=eps)
-    literal = BaseState.build(e, nu0, eps, g_henderson)
+    literal = BaseState.build(e, nu0, eps, Closure())
     th = theta0_unscaled(nu0, e, eps, g_henderson)
     from coefficients.taylor import taylor_coefficients
 
     literal = dataclasses.replace(
         literal,
         theta0=np.asarray(th),
-        taylor=taylor_coefficients(np.asarray(nu0), np.asarray(e), np.asarray(th), g_henderson),
+        taylor=taylor_coefficients(np.asarray(nu0), np.asarray(e), np.asarray(th), Closure()),
     )
     from coefficients.linear_operator import L0
 
