@@ -34,7 +34,7 @@ import numpy as np
 from . import garzo_dufty, transport
 from .jets import Jet
 from .radial import POLES, RADIAL_DISTRIBUTIONS, VALIDITY, RadialDistribution
-from .validation import NU_MAX, NU_MIN, Interval, check_interval
+from .validation import GRANULAR_DOMAIN, NU_MAX, NU_MIN, Interval, check_interval
 
 if TYPE_CHECKING:
     from .base_state import BaseState
@@ -121,11 +121,18 @@ class Closure:
         kappa = "" if self.kappa_form == "table" else f", kappa = {self.kappa_form}"
         return f"g = {self.g_name}, transport = {self.transport}{kappa}"
 
+    def interval(self, name: str) -> Interval:
+        """The domain of a granular parameter (``"e"``, ``"nu0"``, ``"eps"``) under this
+        closure: :data:`~coefficients.validation.GRANULAR_DOMAIN`, with ν0 below the top of
+        g's range."""
+        if name == "nu0":
+            return Interval(NU_MIN, self.nu_max, closed_low=True)
+        return GRANULAR_DOMAIN[name]
+
     def check_nu0(self, nu0: object) -> np.ndarray:
         """ν0 within [1e-12, top of g's range), as a float array; ValueError naming it."""
-        interval = Interval(NU_MIN, self.nu_max, closed_low=True)
         try:
-            return check_interval("nu0", nu0, interval)
+            return check_interval("nu0", nu0, self.interval("nu0"))
         except ValueError as err:
             if isinstance(err, TypeError):
                 raise

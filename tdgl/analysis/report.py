@@ -54,7 +54,8 @@ def fixed_parameters(sweep: Sweep) -> str:
     if isinstance(sweep, GenericSweep):
         return f"β = {_fmt(sweep.beta)}, γ = {_fmt(sweep.gamma)}, ε = {_fmt(sweep.eps)}"
     names = [p for p in PARAMETERS if p != sweep.parameter]
-    return ", ".join(f"{SYMBOLS[p]} = {_fmt(getattr(sweep, p)[0])}" for p in names)
+    fixed = ", ".join(f"{SYMBOLS[p]} = {_fmt(getattr(sweep, p)[0])}" for p in names)
+    return f"{fixed} ({sweep.closure.label})"
 
 
 def nothing_to_show_message(sweep: Sweep) -> str | None:

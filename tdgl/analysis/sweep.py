@@ -31,11 +31,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
 
+from coefficients.closure import Closure
 from coefficients.validation import (
     MEMORY_FRACTION,
     available_memory,
@@ -136,6 +137,8 @@ class GranularSweep:
         folds: the saddle-nodes met along the sweep.
         method: the coefficient route ("analytic", "numeric", or the ``name`` of a callable
             route, e.g. "dns": then d, beta, gamma are the hydrodynamics' d, β, γ).
+        closure: the constitutive closure (:class:`coefficients.Closure`; the paper's by
+            default).
     """
 
     parameter: str
@@ -156,6 +159,7 @@ class GranularSweep:
     stable_fourier: np.ndarray
     folds: tuple[Fold, ...]
     method: str = "analytic"
+    closure: Closure = field(default_factory=Closure)
 
     @property
     def x(self) -> np.ndarray:
@@ -179,7 +183,10 @@ class GranularSweep:
         from coefficients import GranularShear
 
         point = {"nu0": self.nu0[0], "e": self.e[0], "eps": self.eps[0], self.parameter: value}
-        return float(GranularShear(**point).r2)
+        c = self.closure
+        return float(
+            GranularShear(**point, g=c.g, transport=c.transport, kappa_form=c.kappa_form).r2
+        )
 
     def class_intervals(self) -> list[tuple[str, float, float]]:
         """Contiguous runs of one class along the sweep.
@@ -252,14 +259,16 @@ def _evaluate(
     nu0: np.ndarray,
     e: np.ndarray,
     eps: np.ndarray,
-    g: str | Callable[..., object],
-    kappa_form: str,
+    closure: Closure,
     method: str | Route = "analytic",
 ) -> GranularSweep:
     """Coefficients, classes and branches at the 1-D parameter points (nu0[i], e[i], eps[i])."""
     from coefficients import GranularShear
 
-    flow = GranularShear(e=e, nu0=nu0, eps=eps, g=g, kappa_form=kappa_form)
+    c = closure
+    flow = GranularShear(
+        e=e, nu0=nu0, eps=eps, g=c.g, transport=c.transport, kappa_form=c.kappa_form
+    )
     shape = nu0.shape
     r2 = np.broadcast_to(flow.r2, shape).astype(float)
     r4 = np.broadcast_to(flow.r4, shape).astype(float)
@@ -314,6 +323,7 @@ def _evaluate(
         stable_fourier=stable_fourier,
         folds=_folds(x, disc, s_fold),
         method=getattr(method, "name", "custom") if callable(method) else method,
+        closure=closure,
     )
 
 
@@ -327,6 +337,7 @@ def granular_sweep(
     g: str | Callable[..., object] = "henderson",
     kappa_form: str = "table",
     method: str | Route = "analytic",
+    transport: str = "paper",
 ) -> GranularSweep:
     """Sweep one granular parameter with the others fixed, fully vectorised.
 
@@ -338,6 +349,7 @@ def granular_sweep(
         eps: fixed shear rate ε (ignored if swept).
         g: radial distribution function, as for :class:`coefficients.GranularShear`.
         kappa_form: ``"table"`` or ``"appendix"``, as for :class:`~coefficients.GranularShear`.
+        transport: ``"paper"`` or ``"garzo-dufty"``, as for :class:`~coefficients.GranularShear`.
         method: the coefficient route: ``"analytic"`` (Table 2's closed forms, default),
             ``"numeric"`` (the definitions with LAPACK eigenvectors), or a :data:`Route`
             called at every point where the layering mode is unstable (the hydrodynamics' own
@@ -363,7 +375,8 @@ def granular_sweep(
     if not callable(method) and method not in ("analytic", "numeric"):
         msg = f"method = {method!r} is not 'analytic', 'numeric' or a callable route"
         raise ValueError(msg)
-    return _evaluate(parameter, full["nu0"], full["e"], full["eps"], g, kappa_form, method)
+    closure = Closure(g, transport, kappa_form)
+    return _evaluate(parameter, full["nu0"], full["e"], full["eps"], closure, method)
 
 
 def generic_sweep(
@@ -487,7 +500,7 @@ def classification_map(
         raise ValueError(msg)
     ee, nn = np.meshgrid(e_, nu, indexing="ij")
     eps_ = np.full(ee.size, float(positive_array("eps", eps)))
-    sweep = _evaluate("nu0", nn.ravel(), ee.ravel(), eps_, g, kappa_form)
+    sweep = _evaluate("nu0", nn.ravel(), ee.ravel(), eps_, Closure(g, kappa_form=kappa_form))
     shape = ee.shape
 
     def grid(a: np.ndarray) -> np.ndarray:

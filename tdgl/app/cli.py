@@ -22,6 +22,7 @@ from collections.abc import Sequence  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
 
+from .closure_args import closure_from, closure_options  # noqa: E402
 from .console import _exit_on_interrupt  # noqa: E402
 
 
@@ -33,11 +34,20 @@ def _coefficients(args: argparse.Namespace) -> int:
     from tdgl.app.scene import Time
     from tdgl.core.wellposedness import negative_d1
 
-    flow = GranularShear(e=args.e, nu0=args.nu0, eps=args.eps, g=args.g, kappa_form=args.kappa)
+    closure = closure_from(args)
+    flow = GranularShear(
+        e=args.e,
+        nu0=args.nu0,
+        eps=args.eps,
+        g=closure.g,
+        transport=closure.transport,
+        kappa_form=closure.kappa_form,
+    )
     if args.q is not None:
         check_wavenumber("--q", args.q, args.eps)
     rows: list[tuple[str, str]] = [
-        ("e, nu0, eps", f"{args.e:g}, {args.nu0:g}, {args.eps:g}  (g = {args.g})"),
+        ("e, nu0, eps", f"{args.e:g}, {args.nu0:g}, {args.eps:g}"),
+        ("closure", closure.label),
         ("theta0 (eq:theta0, 1-e^2 = eps^2)", f"{float(flow.theta0):.6g}"),
     ]
     t = flow.taylor
@@ -125,7 +135,7 @@ def _route(flow: Any, method: str, q: float) -> Any:
     return flow.tdgl(method, q=q)
 
 
-def _dns_route(progress: bool) -> Any:
+def _dns_route(progress: bool, closure: Any) -> Any:
     """The hydrodynamic coefficients at one point (``granular_sweep``'s route), with a bar."""
     from coefficients import GranularShear
     from hydro import tdgl_coefficients
@@ -137,7 +147,8 @@ def _dns_route(progress: bool) -> Any:
         bar = tqdm(desc="hydrodynamic coefficients", unit=" points", file=sys.stderr)
 
     def route(e: float, nu0: float, eps: float, q: float) -> tuple[float, ...]:
-        c = tdgl_coefficients(GranularShear(e=e, nu0=nu0, eps=eps), q=q)
+        flow = GranularShear(e=e, nu0=nu0, eps=eps, g=closure.g, transport=closure.transport)
+        c = tdgl_coefficients(flow, q=q)
         if bar is not None:
             bar.update()
         return c.sigma_c, c.d, c.beta, c.gamma
@@ -146,19 +157,9 @@ def _dns_route(progress: bool) -> Any:
     return route
 
 
-def _in_range(name: str, value: float) -> bool:
-    """Whether a granular parameter lies in its domain (other options: finite)."""
-    import numpy as np
-
-    from coefficients.validation import GRANULAR_DOMAIN
-
-    if name in GRANULAR_DOMAIN:
-        return bool(GRANULAR_DOMAIN[name].contains(value))
-    return bool(np.isfinite(value))
-
-
-def _parse_value(name: str, text: str) -> Any:
-    """A number, or START:STOP:COUNT as an ascending linspace; ValueError naming --name."""
+def _parse_value(name: str, text: str, closure: Any) -> Any:
+    """A number, or START:STOP:COUNT as an ascending linspace; ValueError naming --name (a
+    granular parameter within its domain under the closure, :meth:`Closure.interval`)."""
     import numpy as np
 
     parts = text.split(":")
@@ -175,13 +176,13 @@ def _parse_value(name: str, text: str) -> Any:
         )
         msg = f"--{name} {text!r}: {what}"
         raise ValueError(msg) from None
+    granular = name in ("e", "nu0", "eps")
     for v in numbers:
-        if not np.isfinite(v) or not _in_range(name, v):
-            from coefficients.validation import GRANULAR_DOMAIN
-
+        if not np.isfinite(v) or (granular and not closure.interval(name).contains(v)):
             limit = (
-                f"{name} must lie in {GRANULAR_DOMAIN[name]}"
-                if name in GRANULAR_DOMAIN
+                f"{name} must lie in {closure.interval(name)}"
+                + (f" for g = {closure.g_name}" if name == "nu0" else "")
+                if granular
                 else f"{name} must be finite"
             )
             msg = f"--{name} {text!r}: {v:g} is out of range ({limit})"
@@ -209,8 +210,9 @@ def _bifurcation(args: argparse.Namespace) -> int:
     from coefficients.validation import check_memory
     from tdgl.analysis import report, sweep, table
 
+    closure = closure_from(args)
     if args.model == "hydro":
-        return _hydro_bifurcation(args)
+        return _hydro_bifurcation(args, closure)
     if args.sigma is not None and args.method is not None:
         msg = "--method (the granular coefficient route) does not apply to the generic --sigma"
         raise ValueError(msg)
@@ -243,7 +245,7 @@ def _bifurcation(args: argparse.Namespace) -> int:
         if count.isdigit():  # refused before the range is built
             n = int(count)
             check_memory(f"--{name} COUNT", n, sweep.memory_estimate(n), sweep.memory_limit())
-        values[name] = _parse_value(name, text)
+        values[name] = _parse_value(name, text, closure)
     swept = [n for n, v in values.items() if np.ndim(v) == 1]
     if generic and swept != ["sigma"]:
         msg = "with --sigma only σ is swept: --beta, --gamma and --eps must be single numbers"
@@ -256,6 +258,9 @@ def _bifurcation(args: argparse.Namespace) -> int:
         msg = f"exactly one of {flags} must be a range START:STOP:COUNT (got {got})"
         raise ValueError(msg)
     png, csv = _diagram_outputs(args)
+    if generic and closure != type(closure)():
+        msg = "--g and --transport belong to the granular model, not the generic --sigma"
+        raise ValueError(msg)
     if generic:
         result = sweep.generic_sweep(
             values["sigma"], values["beta"], values["gamma"], values["eps"]
@@ -266,8 +271,15 @@ def _bifurcation(args: argparse.Namespace) -> int:
         if len(methods) != 1:
             msg = f"--method {args.method!r}: a sweep takes one route, not a list"
             raise ValueError(msg)
-        route = _dns_route(not args.no_progress) if methods[0] == "dns" else methods[0]
-        result = sweep.granular_sweep(swept[0], values[swept[0]], **fixed, method=route)
+        route = _dns_route(not args.no_progress, closure) if methods[0] == "dns" else methods[0]
+        result = sweep.granular_sweep(
+            swept[0],
+            values[swept[0]],
+            **fixed,
+            g=closure.g,
+            transport=closure.transport,
+            method=route,
+        )
     from tdgl.analysis.plot import plot_sweep
 
     table.write_csv(result, csv)
@@ -277,7 +289,7 @@ def _bifurcation(args: argparse.Namespace) -> int:
         from .hydro_truth import sweep_line
 
         x = np.asarray(values[swept[0]])
-        print(sweep_line(swept[0], x[np.asarray(result.unstable)], fixed))
+        print(sweep_line(swept[0], x[np.asarray(result.unstable)], fixed, closure))
     print(f"wrote {png} and {csv}")
     return 0
 
@@ -304,10 +316,10 @@ def _diagram_outputs(args: argparse.Namespace) -> tuple[Path, Path]:
     return png, csv
 
 
-def _hydro_range(name: str, text: str | None, default: float | None) -> float | tuple:
+def _hydro_range(
+    name: str, text: str | None, default: float | None, closure: Any
+) -> float | tuple:
     """A number, or START:STOP[:COUNT] as (start, stop, count); ValueError naming --name."""
-    from coefficients.validation import GRANULAR_DOMAIN
-
     if text is None:
         if default is None:
             msg = (
@@ -326,7 +338,7 @@ def _hydro_range(name: str, text: str | None, default: float | None) -> float | 
     except ValueError:
         msg = f"--{name} {text!r}: expected a number or START:STOP of numbers"
         raise ValueError(msg) from None
-    domain = GRANULAR_DOMAIN.get(name)
+    domain = closure.interval(name) if name in ("e", "nu0", "eps") else None
     for v in numbers:
         ok = bool(domain.contains(v)) if domain is not None else (v > 2.0 and v < float("inf"))
         if not ok:
@@ -350,13 +362,13 @@ def _hydro_range(name: str, text: str | None, default: float | None) -> float | 
     return (numbers[0], numbers[1], count)
 
 
-def _hydro_bifurcation(args: argparse.Namespace) -> int:
+def _hydro_bifurcation(args: argparse.Namespace, closure: Any) -> int:
     """``bifurcation --model hydro`` (:mod:`tdgl.app.hydro_diagram`)."""
     if args.sigma is not None or args.beta is not None or args.gamma is not None:
         msg = "--sigma, --beta and --gamma belong to the generic TDGL model, not --model hydro"
         raise ValueError(msg)
     values = {
-        name: _hydro_range(name, getattr(args, name), default)
+        name: _hydro_range(name, getattr(args, name), default, closure)
         for name, default in (("nu0", 0.4), ("e", 0.99), ("eps", 0.01), ("box", None))
     }
     points = 64 if args.points is None else args.points
@@ -375,7 +387,7 @@ def _hydro_bifurcation(args: argparse.Namespace) -> int:
     from .hydro_diagram import main, request_from
 
     _interrupts_raise()
-    request = request_from(values, points, modes)
+    request = request_from(values, points, modes, closure)
     png, csv = _diagram_outputs(args)
     return main(request, png, csv, progress=not args.no_progress)
 
@@ -441,7 +453,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--e", type=float, default=0.99, help="restitution coefficient, in (0, 1] (default 0.99)"
     )
     coeff.add_argument(
-        "--nu0", type=float, default=0.4, help="mean area fraction, in [1e-12, 0.7) (default 0.4)"
+        "--nu0",
+        type=float,
+        default=0.4,
+        help="mean area fraction, in [1e-12, top of g's range: 0.7 for henderson) (default 0.4)",
     )
     coeff.add_argument(
         "--eps",
@@ -463,11 +478,7 @@ def build_parser() -> argparse.ArgumentParser:
         "forms), numeric (the paper's definitions with LAPACK eigenvectors), dns (the "
         "hydrodynamics' own reduction, docs/hydro.md); default analytic,numeric",
     )
-    coeff.add_argument(
-        "--g",
-        default="henderson",
-        help="radial distribution function: henderson (default) or scaled-particle",
-    )
+    closure_options(coeff)
     coeff.add_argument(
         "--kappa",
         default="table",
@@ -491,7 +502,8 @@ def build_parser() -> argparse.ArgumentParser:
     bif.add_argument(
         "--nu0",
         default=None,
-        help="area fraction of the grains, between 0 and 0.7 (default 0.4)",
+        help="area fraction of the grains, between 0 and the top of g's range (0.7 for "
+        "henderson; default 0.4)",
     )
     bif.add_argument(
         "--e",
@@ -559,6 +571,7 @@ def build_parser() -> argparse.ArgumentParser:
         "default), numeric (the paper's definitions, LAPACK) or dns (the hydrodynamics' own "
         "reduction, tens of ms per point)",
     )
+    closure_options(bif)
     bif.add_argument("--no-progress", action="store_true", help="no progress bar")
     bif.set_defaults(run=_bifurcation)
     run = sub.add_parser(
@@ -639,7 +652,9 @@ def build_parser() -> argparse.ArgumentParser:
         "three figures into --out. See docs/hydro.md.",
     )
     check.add_argument("--e", type=float, default=0.99, help="restitution coefficient, in (0, 1]")
-    check.add_argument("--nu0", type=float, default=0.4, help="area fraction, in [1e-12, 0.7)")
+    check.add_argument(
+        "--nu0", type=float, default=0.4, help="area fraction, in [1e-12, top of g's range)"
+    )
     check.add_argument("--eps", type=float, default=0.01, help="shear rate, in [1e-6, 1]")
     check.add_argument(
         "--amplitude", type=float, default=0.01, help="initial layering amplitude |A| (TDGL units)"
@@ -668,8 +683,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--nu-max",
         type=float,
         default=None,
-        help="stop the simulation when the largest area fraction reaches this (default 0.7, "
-        "the top of the radial distribution function's range; 0: never)",
+        help="stop the simulation when the largest area fraction reaches this (default: the "
+        "top of the radial distribution function's range, 0.7 for henderson; 0: never)",
     )
     check.add_argument(
         "--out", type=Path, default=Path("hydro_check"), help="output folder (default hydro_check)"
@@ -679,6 +694,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="replace the table and figures of an earlier check",
     )
+    closure_options(check)
     check.add_argument("--no-progress", action="store_true", help="no progress bar")
     check.set_defaults(run=_hydro_check)
     return parser

@@ -31,7 +31,7 @@ from scipy.integrate import quad, solve_ivp
 from tqdm import tqdm
 
 from coefficients import GranularShear
-from coefficients.validation import NU_MAX, check_memory, check_wavenumber
+from coefficients.validation import check_memory, check_wavenumber
 from hydro import (
     DNSRun,
     LayeringDNS,
@@ -43,6 +43,7 @@ from hydro import (
 from hydro.fit import MIN_SAMPLES
 from hydro.integrate import run_memory
 
+from .closure_args import closure_from
 from .lock import output_lock
 from .reconstruct import Carrier
 from .scene import Stop
@@ -105,7 +106,9 @@ def _departure(run: DNSRun, sigma: float, tolerance: float = DEPARTURE) -> tuple
 def _default_q(flow: GranularShear, e: float, eps: float) -> tuple[float, str]:
     if bool(flow.layering_unstable):
         return float(flow.q_c), "q_c (closed form)"
-    ref = GranularShear(e=e, nu0=NU0_REFERENCE, eps=eps)
+    ref = GranularShear(
+        e=e, nu0=NU0_REFERENCE, eps=eps, g=flow.closure.g, transport=flow.transport
+    )
     return float(ref.q_c), f"q_c at nu0 = {NU0_REFERENCE} (the mode is stable here)"
 
 
@@ -138,7 +141,10 @@ def main(args: argparse.Namespace) -> int:
 
 
 def _main(args: argparse.Namespace) -> int:
-    flow = GranularShear(e=args.e, nu0=args.nu0, eps=args.eps)
+    closure = closure_from(args)
+    flow = GranularShear(
+        e=args.e, nu0=args.nu0, eps=args.eps, g=closure.g, transport=closure.transport
+    )
     if args.q is not None:
         check_wavenumber("--q", args.q, args.eps)
     if args.points > 0:  # other values: LayeringDNS says why
@@ -164,7 +170,8 @@ def _check(args: argparse.Namespace, dns: LayeringDNS, q_note: str) -> int:
         lc = dns.landau()
         sigma = lc.sigma
         tau_end = args.tau_end if args.tau_end is not None else 12.0 / abs(sigma)
-        nu_max = NU_MAX if args.nu_max is None else None if args.nu_max == 0 else args.nu_max
+        top = dns.closure.nu_max
+        nu_max = top if args.nu_max is None else None if args.nu_max == 0 else args.nu_max
 
         def advance(tau: float) -> None:  # called once the run has accepted its arguments
             if bar.total != tau_end:
@@ -277,7 +284,7 @@ def _table(args, q, q_note, dns, lc, run, fit, paper, lapack, tdgls, reduced) ->
         "",
         f"Box: one wavelength 2π/(εq), q = {q:.6g} ({q_note}), L = {dns.grid.length:.5g}"
         f" diameters, N = {dns.points}; χ ∝ ε² (paper's convention); Ā(0) = {args.amplitude:g}"
-        " on the slow manifold.",
+        f" on the slow manifold. Closure: {dns.closure.label}.",
         "",
         "| quantity | route | value |",
         "|---|---|---|",
@@ -386,7 +393,8 @@ def _figures(args, q, dns, lc, run, paper, tdgls, tau_end) -> None:
     where = figures.granular_point(args.e, args.nu0, args.eps)
     point = (
         f"granular hydrodynamics eq:hy1–hy4 at {where}; box 2π/(εq), q = {q:.4g}, "
-        f"{dns.points} points; TDGL: paper's coefficients (Table 2), hydrodynamic (reduced) ones"
+        f"{dns.points} points, {dns.closure.label}; TDGL: paper's coefficients (Table 2), "
+        "hydrodynamic (reduced) ones"
     )
     stop = f"DNS ends at τ = {run.tau[-1]:.6g}: {_dns_stop(run)}"
     tau_w, a_w = _departure(run, lc.sigma)

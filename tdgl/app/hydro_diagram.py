@@ -23,8 +23,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
-from coefficients import GranularShear
-from coefficients.validation import NU_MAX
+from coefficients import Closure, GranularShear
 from hydro import LayeringDNS, normal_form
 from hydro.branches import LayerBranch, SteadyPoint, onsets
 from hydro.steady import PARAMETERS, Setting
@@ -217,7 +216,9 @@ def _hydro_row(request: Request, point: SteadyPoint, name: str) -> dict:
 
 def _flow(request: Request, value: float) -> tuple[GranularShear, Setting]:
     setting = request.setting.at(request.parameter, value)
-    flow = GranularShear(e=setting.e, nu0=setting.nu0, eps=setting.eps, g=setting.g)
+    flow = GranularShear(
+        e=setting.e, nu0=setting.nu0, eps=setting.eps, g=setting.g, transport=setting.transport
+    )
     return flow, setting
 
 
@@ -243,7 +244,7 @@ def _uniform_rows(request: Request, at_onsets: list[float]) -> Iterator[dict]:
             stable=str(bool(sigma < 0)).lower(),
             leading_eigenvalue=float(sigma),
             event="onset" if value in at_onsets else "",
-            outside_closure=str(setting.nu0 > NU_MAX).lower(),
+            outside_closure=str(setting.nu0 > setting.closure.nu_max).lower(),
         )
         yield row
 
@@ -279,7 +280,7 @@ def _tdgl_row(request: Request, m: int, model: str, value: float, kind: str, s2:
         stable=str(bool(stable)).lower(),
         leading_eigenvalue="",
         event=event,
-        outside_closure=str(setting.nu0 + swing > NU_MAX).lower(),
+        outside_closure=str(setting.nu0 + swing > setting.closure.nu_max).lower(),
     )
     return row
 
@@ -370,7 +371,8 @@ def summary(diagram: Diagram) -> str:
     box = f"box L = {s.box:.6g} particle diameters" if p != "box" else "box length L continued"
     lines = [
         f"hydrodynamic bifurcation diagram (eqs. hy1-hy4, layering geometry, N = {s.points}): "
-        f"{fixed}, {box}; {symbol} in [{req.bounds[0]:g}, {req.bounds[1]:g}]"
+        f"{fixed}, {box}; {symbol} in [{req.bounds[0]:g}, {req.bounds[1]:g}]; closure: "
+        f"{s.closure.label}"
     ]
     branches = sorted({r["branch"] for r in diagram.of("hydro")} - {"uniform"})
     if not branches:
@@ -380,12 +382,13 @@ def summary(diagram: Diagram) -> str:
         )
     for name in branches:
         rows = diagram.of("hydro", name)
-        line = _branch_line(rows, name, symbol, diagram.onsets.get(name))
+        line = _branch_line(rows, name, symbol, diagram.onsets.get(name), s.closure)
         message = diagram.messages.get(name)
         lines.append(f"  {line}" + (f" ({message})" if message else ""))
     lines.append(
         "  stability is in the layering geometry (perturbations along y only); "
-        f"outside_closure: ν_max > {NU_MAX}, beyond the range of g(ν) (eq:radial)"
+        f"outside_closure: ν_max > {s.closure.nu_max:.4g}, beyond the range of g(ν) "
+        f"({s.closure.g_name})"
     )
     for model, words in (("tdgl-paper", "paper's TDGL (Table 2's σ, β̄, γ̄)"),
                          ("tdgl-dns", "reduced TDGL (the hydrodynamics' σ, β, γ)")):  # fmt: skip
@@ -395,7 +398,9 @@ def summary(diagram: Diagram) -> str:
     return "\n".join(lines)
 
 
-def _branch_line(rows: list[dict], name: str, symbol: str, onset_point: object) -> str:
+def _branch_line(
+    rows: list[dict], name: str, symbol: str, onset_point: object, closure: Closure
+) -> str:
     onset = _events(rows, "onset")
     folds = _events(rows, "fold")
     parts = []
@@ -424,7 +429,9 @@ def _branch_line(rows: list[dict], name: str, symbol: str, onset_point: object) 
     )
     outside = [r[p_col] for r in rows if r["outside_closure"] == "true"]
     if outside:
-        parts.append(f"ν_max > {NU_MAX} (outside g's range) from {symbol} = {outside[0]:.6g} on")
+        parts.append(
+            f"ν_max > {closure.nu_max:.4g} (outside g's range) from {symbol} = {outside[0]:.6g} on"
+        )
     return f"{name} layers: " + "; ".join(parts)
 
 
@@ -451,9 +458,15 @@ def _tdgl_line(diagram: Diagram, model: str, words: str, symbol: str) -> str:
 
 
 # --- the command ------------------------------------------------------------------------------
-def request_from(values: dict[str, object], points: int, modes: tuple[int, ...] | None) -> Request:
+def request_from(
+    values: dict[str, object],
+    points: int,
+    modes: tuple[int, ...] | None,
+    closure: Closure | None = None,
+) -> Request:
     """The :class:`Request` of parsed options: exactly one of e, nu0, eps, box is a range
-    (low, high, samples); the others are numbers."""
+    (low, high, samples); the others are numbers; the closure (default the paper's)."""
+    closure = Closure() if closure is None else closure
     ranges = [n for n in FIXED if isinstance(values[n], tuple)]
     if len(ranges) != 1:
         got = ", ".join(f"--{n}" for n in ranges) or "none"
@@ -465,7 +478,14 @@ def request_from(values: dict[str, object], points: int, modes: tuple[int, ...] 
     parameter = ranges[0]
     low, high, samples = values[parameter]
     middle = {n: values[n] for n in FIXED if n != parameter}
-    setting = Setting(**middle, **{parameter: 0.5 * (low + high)}, points=points, mode=1)
+    setting = Setting(
+        **middle,
+        **{parameter: 0.5 * (low + high)},
+        points=points,
+        mode=1,
+        g=closure.g_name,
+        transport=closure.transport,
+    )
     return Request(parameter, (low, high), setting, modes, samples)
 
 

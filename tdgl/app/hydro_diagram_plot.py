@@ -4,9 +4,9 @@ Two panels against the continued parameter: the amplitude |Ā| of the box mode (
 eq:A_bar) and the extrema ν_max, ν_min of the area fraction. Hydrodynamic branches in black
 (one line style per branch), the paper's TDGL and the reduced TDGL in colour; stable solid,
 unstable dashed; onsets (○), folds (×), branch points (◇) and Hopf points (△) marked; points
-outside the closure's range (ν_max > 0.7) drawn with a grey band underneath; ν = 0.7 (top of
-g(ν), eq:radial) and hexagonal close packing ν = 0.9069 as horizontal lines. The box mode m = 1
-is drawn thicker than m ≥ 2.
+outside the closure's range (ν_max above the top of g's range, 0.7 for eq:radial) drawn with a
+grey band underneath; that top and hexagonal close packing ν = 0.9069 as horizontal lines; the
+closure named in the title. The box mode m = 1 is drawn thicker than m ≥ 2.
 """
 
 from __future__ import annotations
@@ -16,14 +16,12 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from coefficients.validation import NU_MAX
+from coefficients.radial import NU_HEXAGONAL
 from hydro.steady import PARAMETERS
 
 from ..analysis import figures
 from .hydro_diagram import FIXED, Diagram
 
-HEXAGONAL_PACKING = 0.9069
-"""Area fraction of hexagonal close packing of disks, π/(2√3)."""
 MODELS = {
     "hydro": ("hydrodynamics", "black"),
     "tdgl-paper": ("paper's TDGL (Table 2)", "tab:red"),
@@ -92,11 +90,14 @@ def draw(diagram: Diagram) -> Figure:
                 top.plot([r[p] for r in marked], [r["amplitude"] for r in marked], ls="none",
                          marker=marker, mfc="none", color=colour, ms=8,
                          label=f"{event.replace('_', ' ')} ({label})")  # fmt: skip
-    top.plot([], [], color="0.8", lw=7, label=f"ν_max > {NU_MAX}: outside g(ν)'s range")
+    closure = req.setting.closure
+    top_of_g = closure.nu_max
+    top.plot([], [], color="0.8", lw=7, label=f"ν_max > {top_of_g:.4g}: outside g(ν)'s range")
     top.plot([], [], color="0.3", ls="-", label="stable (layering geometry)")
     top.plot([], [], color="0.3", ls="--", label="unstable")
-    for y, text in ((NU_MAX, f"ν = {NU_MAX}: top of g(ν)'s range"),
-                    (HEXAGONAL_PACKING, "hexagonal close packing")):  # fmt: skip
+    lines = {top_of_g: f"ν = {top_of_g:.4g}: top of g(ν)'s range ({closure.g_name})"}
+    lines[NU_HEXAGONAL] = "; ".join(filter(None, [lines.get(NU_HEXAGONAL), "hexagonal packing"]))
+    for y, text in lines.items():
         bottom.axhline(y, color="0.5", lw=0.8, ls=":")
         bottom.annotate(text, (0.01, y), xycoords=("axes fraction", "data"), va="bottom",
                         fontsize=8, color="0.35")  # fmt: skip
@@ -112,7 +113,7 @@ def draw(diagram: Diagram) -> Figure:
         fig,
         "Steady layered states of the hydrodynamics (eqs. hy1–hy4) beside the TDGL of the same "
         "box mode: paper's coefficients and hydrodynamic (reduced) ones",
-        f"{fixed}{box}, sweep of {PARAMETERS[p]}, N = {s.points} grid points",
+        f"{fixed}{box}, sweep of {PARAMETERS[p]}, N = {s.points} grid points; {closure.label}",
     )
     top.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     top.tick_params(labelbottom=False)

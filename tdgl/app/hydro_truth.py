@@ -14,7 +14,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from coefficients import GranularShear
+from coefficients import Closure, GranularShear
 from hydro import tdgl_coefficients
 
 from ..analysis.steady import steady_states
@@ -50,20 +50,25 @@ def point_line(flow: GranularShear, q: float | None = None) -> str:
     )
 
 
-def sweep_line(parameter: str, values: np.ndarray, fixed: dict[str, float]) -> str:
+def sweep_line(
+    parameter: str, values: np.ndarray, fixed: dict[str, float], closure: Closure | None = None
+) -> str:
     """One line for a granular sweep: β̄/β over the sweep and where β changes sign.
 
     Args:
         parameter: "nu0", "e" or "eps".
         values: the swept values where the layering mode is unstable (q_c exists).
         fixed: the other two parameters.
+        closure: the closure of the sweep (default the paper's).
     """
+    closure = Closure() if closure is None else closure
     symbol = {"nu0": "ν0", "e": "e", "eps": "ε"}[parameter]
     if values.size == 0:
         return f"hydrodynamics: the layering mode is stable along the whole sweep; {DIAGRAM}"
 
     def beta(value: float) -> tuple[float, float]:
-        flow = GranularShear(**{**fixed, parameter: value})
+        point = {**fixed, parameter: value}
+        flow = GranularShear(**point, g=closure.g, transport=closure.transport)
         return tdgl_coefficients(flow).beta, float(flow.amplitude("analytic").beta)
 
     sample = np.unique(values[np.linspace(0, values.size - 1, SAMPLES).round().astype(int)])

@@ -111,7 +111,8 @@ def build(scene: Scene, guard: Callable[[Estimate], None] | None = None) -> Prob
         from .hydro_truth import point_line
 
         m = scene.model
-        notes.append(point_line(GranularShear(e=m.e, nu0=m.nu0, eps=m.eps), carrier.q_c))
+        flow = GranularShear(e=m.e, nu0=m.nu0, eps=m.eps, g=m.g, transport=m.transport)
+        notes.append(point_line(flow, carrier.q_c))
     return problem
 
 
@@ -151,7 +152,7 @@ def _coefficients(scene: Scene) -> tuple[Any, Carrier | None, list[str]]:
         return c, carrier, []
     from coefficients import GranularShear, NoCriticalWavenumberError
 
-    flow = GranularShear(e=m.e, nu0=m.nu0, eps=m.eps)
+    flow = GranularShear(e=m.e, nu0=m.nu0, eps=m.eps, g=m.g, transport=m.transport)
     try:
         if m.method == "dns":
             from hydro import tdgl_coefficients
@@ -166,7 +167,7 @@ def _coefficients(scene: Scene) -> tuple[Any, Carrier | None, list[str]]:
     where = "q_c" if m.q is None else "q = model.q"
     notes = [
         f"granular coefficients ({m.method}): σ = σ_c, d = d̄, β = β̄, γ = γ̄ at {where} = "
-        f"{c.q_c:.4g}"
+        f"{c.q_c:.4g}; closure: {flow.closure.label}"
     ]
     if m.method == "dns":
         notes.append(

@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from coefficients.validation import GRANULAR_DOMAIN
+from coefficients.closure import TRANSPORTS, Closure
+from coefficients.radial import RADIAL_DISTRIBUTIONS
 from tdgl.analysis.figures import granular_point, model_name
 
 MIN_POINTS_PER_LENGTH = 4
@@ -56,6 +57,10 @@ class Model:
         d1, d2: constant d̄1, d̄2 of the hybrid equation ("coefficients").
         q_c, nu_q: carrier wave number and density component of φ^L_qc, to reconstruct ν
             for "coefficients" (with nu0).
+        g: the contact value g(ν) of the granular model ("henderson", eq:radial, default;
+            "scaled-particle", "torquato", "luding"); ν0 lies below the top of its range.
+        transport: its transport functions and dissipation ("paper", Table 1 and eq:chi,
+            default; "garzo-dufty"), :class:`coefficients.Closure`.
     """
 
     kind: str = "granular"
@@ -73,6 +78,13 @@ class Model:
     d2: float = 0.0
     q_c: float | None = None
     nu_q: float | None = None
+    g: str = "henderson"
+    transport: str = "paper"
+
+    @property
+    def closure(self) -> Closure:
+        """The constitutive closure of the granular model."""
+        return Closure(self.g, self.transport)
 
 
 @dataclass(frozen=True)
@@ -252,6 +264,8 @@ _SECTIONS: dict[str, type] = {
 _CHOICES = {
     "model.kind": ("granular", "coefficients"),
     "model.method": ("analytic", "numeric", "integrated", "dns"),
+    "model.g": tuple(RADIAL_DISTRIBUTIONS),
+    "model.transport": TRANSPORTS,
     "equation.kind": ("layering", "hybrid"),
     "equation.order": ("cubic", "cubic-quintic"),
     "equation.illposed": ("start-after", "refuse", "allow"),
@@ -461,10 +475,20 @@ def _check_consistency(scene: Scene) -> None:
             raise SceneError(msg)
     if m.kind == "granular":
         for name in ("e", "nu0", "eps"):
-            value, interval = getattr(m, name), GRANULAR_DOMAIN[name]
+            value, interval = getattr(m, name), m.closure.interval(name)
             if value is None or not interval.contains(value):
-                msg = f"model.{name} must lie in {interval} for the granular model, got {value!r}"
+                closure = f" with model.g = {m.g!r}" if name == "nu0" else ""
+                msg = (
+                    f"model.{name} must lie in {interval} for the granular model{closure}, "
+                    f"got {value!r}"
+                )
                 raise SceneError(msg)
+    elif (m.g, m.transport) != (Model.g, Model.transport):
+        msg = (
+            f"model.g = {m.g!r}, model.transport = {m.transport!r} apply to the granular "
+            "model; model.kind = 'coefficients' takes its coefficients as given"
+        )
+        raise SceneError(msg)
     elif m.q is not None:
         msg = (
             f"model.q = {m.q!r} applies to the granular model; model.kind = 'coefficients' "
@@ -506,7 +530,11 @@ def parameter_point(scene: Scene, swept: dict[str, str] | None = None) -> str:
     kind = f"{scene.equation.kind} {scene.equation.order} TDGL"
     if m.kind == "granular":
         point = granular_point(show("e", m.e), show("nu0", m.nu0), show("eps", m.eps))
-        return f"granular shear flow {point}: {kind}, {model_name(m.method)}"
+        closure = m.closure.label
+        if {"model.g", "model.transport"} & swept.keys():
+            g, transport = swept.get("model.g", m.g), swept.get("model.transport", m.transport)
+            closure = f"g = {g}, transport = {transport}"
+        return f"granular shear flow {point} ({closure}): {kind}, {model_name(m.method)}"
     quintic = (
         f"γ = {show('gamma', m.gamma)}, ε = {show('eps', m.eps)}"
         if {"model.gamma", "model.eps"} & swept.keys()
