@@ -555,6 +555,44 @@ def coefficient_domain(tmp: Path) -> Outcome:
     return judged(ok and not (tmp / "h").exists(), "; ".join(details))
 
 
+def closure_options(tmp: Path) -> Outcome:
+    """Unknown --g / --transport / model.g, a ν0 beyond the chosen g's range, a κ* form that
+    belongs to another transport: one line naming the option, the value and the choices or
+    the range of that g; nothing written."""
+    details, ok = [], True
+    luding = 'name = "l"\n[model]\nkind = "granular"\ng = "luding"\nnu0 = 0.95\n'
+    for label, args, needles in [
+        ("--g carnahan", ["coefficients", "--g", "carnahan"], ["--g 'carnahan'", "luding"]),
+        ("--transport lun", ["coefficients", "--transport", "lun"], ["garzo-dufty"]),
+        (
+            "--kappa appendix --transport garzo-dufty",
+            ["coefficients", "--kappa", "appendix", "--transport", "garzo-dufty"],
+            ["--kappa appendix", "--transport paper"],
+        ),
+        ("--nu0 0.8", ["coefficients", "--nu0", "0.8"], ["nu0 = 0.8", "g = henderson"]),
+        (
+            "bifurcation --g torquato --nu0 0.3:0.9:5",
+            ["bifurcation", "--g", "torquato", "--nu0", "0.3:0.9:5", "--out", str(tmp / "b")],
+            ["--nu0", "0.82) for g = torquato"],
+        ),
+        (
+            "hydro-check --g luding --nu0 0.95",
+            ["hydro-check", "--g", "luding", "--nu0", "0.95", "--out", str(tmp / "h")],
+            ["nu0 = 0.95", "g = luding"],
+        ),
+        (
+            "scene model.g = luding, nu0 = 0.95",
+            ["run", str(scene(tmp, luding, "l.toml")), "--out", str(tmp / "o")],
+            ["model.nu0", "model.g = 'luding'"],
+        ),
+    ]:
+        case_ok, detail = refused(cli(*args, cwd=tmp), *needles)
+        ok &= case_ok
+        details.append(f"{label}: {'ok' if case_ok else 'FAIL ' + detail}")
+    written = any((tmp / d).exists() for d in ("b", "h", "o"))
+    return judged(ok and not written, "; ".join(details))
+
+
 def scene_values(tmp: Path) -> Outcome:
     """Bad values in a scene: the message names the key."""
     details, ok = [], True
@@ -693,6 +731,7 @@ CASES = [
     Case("unclear message", "hydro-check and sweep sizes far too large", hydro_and_sweep_sizes),
     Case("unclear message", "coefficients outside the domain", coefficient_domain),
     Case("unclear message", "bad scene values", scene_values),
+    Case("unclear message", "closure options and their ranges", closure_options),
     Case("unclear message", "scene and initial files", scene_files),
     Case("unclear message", "coefficients --q at a stable point", coefficients_at_stable_point),
     Case("interrupt", "Ctrl-C in the first second", ctrl_c_at_start),

@@ -41,6 +41,10 @@ LUDING_C1 = -0.04
 """c1 of Luding's h(x) = 1 + c1 x + c3 x³ (dense branch)."""
 LUDING_C3 = 3.25
 """c3 of Luding's h(x)."""
+LUDING_DILUTE = 0.3
+"""Below this ν the dense branch's weight m(ν) < 3e-16 and :func:`g_luding` is its fluid branch:
+the dense term has a pole at ν = 0 (Z_d(0) ≠ 1) whose Taylor coefficients, times m ≈ 4e-28,
+would still swamp a jet's higher coefficients at ν0 ≲ 1e-3."""
 
 
 def g_henderson(nu: Value) -> Value:
@@ -113,10 +117,13 @@ def g_luding(nu: Value) -> Value:
     (:func:`luding_merit`) with ν_c = 0.7, m0 = 0.0111, c1 = −0.04, c3 = 3.25 and
     ν_m = π/(2√3) (S. Luding, Phys. Rev. E 63, 042201 (2001); the constants as quoted in his
     later papers, not checked against the 2001 paper here: docs/hydro.md, "Closures").
-    Diverges at hexagonal close packing.
+    Diverges at hexagonal close packing. Below ν = 0.3 (:data:`LUDING_DILUTE`) the dense
+    branch's weight is below round-off and g is the fluid branch alone.
     """
     fluid = g_luding_fluid(nu)
-    return fluid + luding_merit(nu) * (g_luding_dense(nu) - fluid)
+    return _branch(
+        nu, fluid, fluid + luding_merit(nu) * (g_luding_dense(nu) - fluid), LUDING_DILUTE
+    )
 
 
 RADIAL_DISTRIBUTIONS: dict[str, RadialDistribution] = {

@@ -220,6 +220,9 @@ def _bifurcation(args: argparse.Namespace) -> int:
         msg = "--box, --points and --modes belong to --model hydro"
         raise ValueError(msg)
     generic = args.sigma is not None
+    if generic and closure != type(closure)():
+        msg = "--g and --transport belong to the granular model, not the generic --sigma"
+        raise ValueError(msg)
     names = ("sigma", "beta", "gamma", "eps") if generic else ("nu0", "e", "eps")
     if generic and (args.nu0 is not None or args.e is not None):
         msg = "--sigma (generic model) cannot be combined with --nu0 or --e"
@@ -258,9 +261,6 @@ def _bifurcation(args: argparse.Namespace) -> int:
         msg = f"exactly one of {flags} must be a range START:STOP:COUNT (got {got})"
         raise ValueError(msg)
     png, csv = _diagram_outputs(args)
-    if generic and closure != type(closure)():
-        msg = "--g and --transport belong to the granular model, not the generic --sigma"
-        raise ValueError(msg)
     if generic:
         result = sweep.generic_sweep(
             values["sigma"], values["beta"], values["gamma"], values["eps"]
