@@ -23,6 +23,7 @@ from collections.abc import Callable
 import numpy as np
 
 from .jets import Jet
+from .validation import NU_MAX
 
 Value = np.ndarray | float | complex | Jet
 RadialDistribution = Callable[[Value], Value]
@@ -135,8 +136,8 @@ RADIAL_DISTRIBUTIONS: dict[str, RadialDistribution] = {
 """The named contact values (``GranularShear(g=NAME)``, a scene's ``model.g``, ``--g``)."""
 
 VALIDITY: dict[str, float] = {
-    "henderson": 0.7,
-    "scaled-particle": 0.7,
+    "henderson": NU_MAX,
+    "scaled-particle": NU_MAX,
     "torquato": NU_RANDOM_CLOSE,
     "luding": NU_HEXAGONAL,
 }

@@ -59,7 +59,8 @@ class Interval:
 
 
 NU_MAX = 0.7
-"""Top of the validity of Henderson's g(ν) (eq:radial): the granular ν0 lies below it."""
+"""Top of the validity of Henderson's g(ν) (eq:radial): the granular ν0 of the default closure
+lies below it (another g has its own top, :attr:`coefficients.closure.Closure.nu_max`)."""
 
 NU_MIN = 1e-12
 """Smallest ν0 (docs/errata.md, "Lower ends of ν0, ε and q"). The dilute base state is hot,
