@@ -13,10 +13,13 @@ garzo-dufty) at ε = 0.01 and e = 0.99, 0.9:
   at ν0 = 0.4 and 0.5, and where β changes sign along ν0 (Brent's method on samples);
 * the DNS end state at ν0 = 0.4 (N = 64, run to the steady state without the ν_max stop):
   ν_max, ν_min, θ_min/θ0, and whether it lies inside g's range;
-* the branch of one-layer states in the fixed box (:class:`hydro.LayerBranch`, N = 32, ν0
-  from 0.2 to 0.6): its onset, fold and hysteresis range, and why it ended.
+* the branch of one-layer states in the fixed box (:class:`hydro.LayerBranch`, N = 64, ν0
+  from 0.2 to 0.6): its onset, fold and hysteresis range, Hopf points, and why it ended if not
+  at the bound (at N = 32 the branches of Garzó & Dufty's closure end, unstable, in Hopf points
+  and at g's pole, where at N = 64, and at N = 128 for Luding's g at e = 0.99, they stay
+  stable: the dense, cold layer needs the resolution).
 
-Writes ``closures_generated.md`` into docs/ (``--quick``: e = 0.99 only, N = 32 DNS, into
+Writes ``closures_generated.md`` into docs/ (``--quick``: e = 0.99 only, N = 32, into
 ./benchmark-out). BLAS threads are pinned to 1.
 """
 
@@ -118,9 +121,9 @@ def dns_end(e: float, closure: Closure, points: int) -> dict:
     }
 
 
-def branch(e: float, closure: Closure, length: float) -> dict:
+def branch(e: float, closure: Closure, length: float, points: int) -> dict:
     """Onset, fold and end of the one-layer branch in the box of length ``length``."""
-    setting = Setting(e, 0.4, EPS, length, points=32, g=closure.g, transport=closure.transport)
+    setting = Setting(e, 0.4, EPS, length, points=points, g=closure.g, transport=closure.transport)
     try:
         layer = LayerBranch(setting, "nu0", BRANCH_BOUNDS)
     except ValueError as err:
@@ -147,7 +150,7 @@ def table(e: float, points: int) -> list[str]:
         "",
         f"Fixed box L = {length:.6g} particle diameters (one closed-form critical wavelength "
         "of the paper's closure at ν0 = 0.4); DNS at ν0 = 0.4 with N = "
-        f"{points}, branches with N = 32.",
+        f"{points}, branches with N = {points}.",
         "",
         "| g | transport | onset ν0 long-wave (r2 = 0) | onset ν0 box | β at 0.4 | εγ at 0.4 "
         "| β at 0.5 | εγ at 0.5 | β changes sign at ν0 | DNS end ν0 = 0.4: ν_max, ν_min, "
@@ -168,7 +171,7 @@ def table(e: float, points: int) -> list[str]:
             coeffs = {nu0: reduced(e, nu0, closure) for nu0 in NU0_TABLE}
             changes = beta_sign_changes(e, closure, lw)
             end = dns_end(e, closure, points)
-            layer = branch(e, closure, length)
+            layer = branch(e, closure, length, points)
             if "error" in layer:
                 fold = hysteresis = "—"
                 ending = layer["error"]
@@ -180,12 +183,16 @@ def table(e: float, points: int) -> list[str]:
                     if layer["folds"]
                     else "none"
                 )
-                last = layer["end"]
+                last, message = layer["end"], layer["message"]
                 hopf = ", ".join(f"{v:.4g}" for v in layer["hopf"])
+                reason = (
+                    "; g's pole"
+                    if "diverges" in message
+                    else ("" if message.startswith("reached the bound") else f"; {message}")
+                )
                 ending = (
                     f"ν0 = {last.value:.4g}, ν_max = {last.summary.nu_max:.4f}, "
-                    f"{'stable' if last.stable else 'unstable'}"
-                    + ("; g's pole" if "diverges" in layer["message"] else "")
+                    f"{'stable' if last.stable else 'unstable'}{reason}"
                     + (f"; Hopf at ν0 = {hopf}" if hopf else "")
                 )
             dns = (
