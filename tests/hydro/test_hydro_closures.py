@@ -3,7 +3,8 @@
 For each g(ν) and transport: the linear operator 𝓛0 (printed for the paper's closure, from jets
 otherwise) equals the independent dual-number Jacobian of eq:hy1–eq:hy4; the DNS's Fourier
 blocks equal 𝓛0; the complex-step Jacobian equals finite differences of the right-hand side;
-the reduction's β equals the fit of a DNS trajectory; and the validity stop follows g's range.
+the 2D shearing box's blocks equal 𝓛0; the reduction's β equals the fit of a DNS trajectory;
+and the validity stop follows g's range.
 """
 
 from __future__ import annotations
@@ -13,7 +14,8 @@ import pytest
 
 from coefficients import RADIAL_DISTRIBUTIONS, TRANSPORTS, Closure, GranularShear
 from coefficients.hydrodynamics import linearized_operator
-from hydro import LayeringDNS, fit_cubic
+from hydro import LayeringDNS, ShearingBoxDNS, fit_cubic
+from hydro.dns import T_FACTORS
 from hydro.steady import Setting, summarize
 
 E, EPS = 0.99, 0.01
@@ -61,6 +63,21 @@ def test_fourier_blocks_are_L0_and_the_complex_step_is_exact(closure, nu0):
         step[j] = h[j]
         central = (dns.rhs(z + step) - dns.rhs(z - step)) / (2 * h[j])
         np.testing.assert_allclose(jac[:, j], central, rtol=1e-5, atol=1e-7 * np.abs(jac).max())
+
+
+@pytest.mark.parametrize(("closure", "nu0"), POINTS, ids=IDS)
+def test_shearing_box_blocks_are_L0(closure, nu0):
+    """The 2D box's per-mode blocks (k_x ≠ 0, strains 0 and 0.3) are 𝓛0 at the Kelvin
+    wavevector under every closure: the box takes g, transport and χ from the flow."""
+    flow = _flow(closure, nu0)
+    box = ShearingBoxDNS(flow, box=(2e4, 4e4), points=(8, 16))
+    st = box.column._s_matrix * T_FACTORS[None, :]
+    for strain in (0.0, 0.3):
+        blocks, ky = box.blocks(strain), box.grid_.ky(strain)
+        for ix, iy in [(1, 1), (1, 3), (2, 5), (0, 2), (3, 14)]:
+            op = EPS**2 * np.linalg.solve(st, blocks[ix, iy] @ st)
+            printed = flow.L0(float(box.grid_.kx[ix, 0]), float(ky[ix, iy]))
+            np.testing.assert_allclose(op, printed, rtol=1e-10, atol=1e-13 * np.abs(printed).max())
 
 
 @pytest.mark.parametrize(("closure", "nu0"), POINTS, ids=IDS)
