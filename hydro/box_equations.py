@@ -10,6 +10,9 @@ the velocity gradient of the whole flow (∂_y u = ε + ∂_y u'),
     q_i = −κ*θ^{1/2}∂_iθ − λ*θ^{3/2}∂_iν                                      (eq:heat)
     χ = D_χ/(4√(2π)) ν²g θ^{1/2}[4θ − 3√(π/2) θ^{1/2}∇·v]                    (eq:chi)
 
+(the functions and χ of the flow's closure, :mod:`coefficients.closure`; another closure's
+χ = D_χ[χ0*θ^{3/2} − χ1*θ∇·v])
+
 the equations read (eq:hy1; eq:hy2, x and y; eq:hy4 with eq:hy1 folded in)
 
     ∂_t ν = −∂_x(νu') − ∂_y n,
@@ -32,10 +35,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from coefficients.closure import Closure
 from coefficients.jets import Jet
-from coefficients.transport import RadialDistribution
 
-from .equations import SQRT_2PI, SQRT_PI_2, transport
+from .equations import transport
 
 Field = np.ndarray | Jet
 Derivative = Callable[[Field], Field]
@@ -50,15 +53,13 @@ class BoxFlux:
         eps: shear rate ε.
         chi_prefactor: D_χ of eq:chi (ε² or 1 − e², :func:`coefficients.hydrodynamics.
             dissipation_prefactor`).
-        g: radial distribution function at contact.
-        kappa_form: "table" or "appendix" κ*.
+        closure: g(ν), transport functions and dissipation (:class:`Closure`).
     """
 
     e: float
     eps: float
     chi_prefactor: float
-    g: RadialDistribution
-    kappa_form: str = "table"
+    closure: Closure
 
     def primitive(self, c: list[Field]) -> list[Field]:
         """(ν, u − εy, w, θ) from (ν, m, n, E)."""
@@ -75,7 +76,7 @@ class BoxFlux:
         one forward transform per flux."""
         nu, m, n, energy = c
         _, u, w, theta = self.primitive(c)
-        tr = transport(nu, self.e, self.g, self.kappa_form)
+        tr = transport(nu, self.e, self.closure)
         sqrt_theta = theta**0.5
         ux, uy, wx, wy = dx(u), dy(u) + self.eps, dx(w), dy(w)
         div = ux + wy
@@ -88,13 +89,7 @@ class BoxFlux:
         hot = tr["lambda"] * theta * sqrt_theta
         q_x = -tr["kappa"] * sqrt_theta * dx(theta) - hot * dx(nu)
         q_y = -tr["kappa"] * sqrt_theta * dy(theta) - hot * dy(nu)
-        chi = (
-            self.chi_prefactor
-            / (4.0 * SQRT_2PI)
-            * tr["nu2g"]
-            * sqrt_theta
-            * (4.0 * theta - 3.0 * SQRT_PI_2 * sqrt_theta * div)
-        )
+        chi = self.closure.dissipation(tr, theta, sqrt_theta, div, self.chi_prefactor)
         work = p_xx * ux + p_xy * shear + p_yy * wy
         fluxes = [
             (m, n),

@@ -96,14 +96,15 @@ class ShearingBoxDNS:
         self.flow = flow
         self.e, self.nu0, self.eps = float(flow.e), float(flow.nu0), float(flow.eps)
         self.dissipation = dissipation
-        self.theta0 = float(base_temperature(self.nu0, self.e, self.eps, flow.g, dissipation))
+        self.theta0 = float(
+            base_temperature(self.nu0, self.e, self.eps, flow.closure, dissipation)
+        )
         self.grid_ = ShearedGrid((lx, ly), (nx, ny), dealias)
         self.equations = BoxFlux(
             self.e,
             self.eps,
             float(dissipation_prefactor(self.e, self.eps, dissipation)),
-            flow.g,
-            flow.kappa_form,
+            flow.closure,
         )
 
     def __repr__(self) -> str:
