@@ -155,12 +155,13 @@ def run(
             ) -> np.ndarray:
                 return box.rhs(state, s0 + (t - t0) / box.eps)
 
-            new, error = step(
-                tableau, rhs, tau, y, h,
-                lambda v, m=inverse, c=column: c.solve(v, _apply(m, v)),
-                lambda v, m=w, c=column: c.multiply(v, _apply(m, v)),
-                first=f0,
-            )  # fmt: skip
+            with np.errstate(all="ignore"):  # a non-finite stage is a rejected step (below)
+                new, error = step(
+                    tableau, rhs, tau, y, h,
+                    lambda v, m=inverse, c=column: c.solve(v, _apply(m, v)),
+                    lambda v, m=w, c=column: c.multiply(v, _apply(m, v)),
+                    first=f0,
+                )  # fmt: skip
             stats["rhs"] += tableau.stages - 1
             new = new * grid.mask(end_strain)
             error = column.solve(error, _apply(inverse, error))  # stiff parts filtered out
@@ -236,9 +237,9 @@ class _MeanColumn:
     def solve(self, v: np.ndarray, others: np.ndarray) -> np.ndarray:
         """(I − γhW)⁻¹ v: the dense solve on the k_x = 0 row, ``others`` elsewhere."""
         row = self._physical(v[:, 0, :])
-        solved = scipy.linalg.lu_solve(self.lu, row.real) + 1j * scipy.linalg.lu_solve(
-            self.lu, row.imag
-        )
+        solved = scipy.linalg.lu_solve(
+            self.lu, row.real, check_finite=False
+        ) + 1j * scipy.linalg.lu_solve(self.lu, row.imag, check_finite=False)
         others[:, 0, :] = self._spectral(solved)
         return others
 

@@ -181,3 +181,20 @@ def test_the_envelope_of_an_x_independent_layer_is_the_layering_dns_amplitude():
     field = 0.02 * np.exp(1j * 0.5 * k * x) * (1 + 0.5 * np.cos(0.25 * k * y))
     again = envelope(box, fields_from_amplitude(box, field, float(FLOW.q_c)), float(FLOW.q_c))
     assert np.abs(again - field).max() <= 1e-2 * 0.02
+
+
+def test_a_non_finite_stage_is_a_rejected_step_not_an_error(monkeypatch):
+    box = ShearingBoxDNS(FLOW, (L, L), (8, 16))
+    _, y = box.grid()
+    initial = {"nu": 0.01 * np.cos(2 * np.pi * y / L)}
+    clean = run(box, initial, 0.02, [0.02], rtol=1e-6)
+    calls, rhs = [0], box.rhs
+
+    def poisoned(spectra: np.ndarray, strain: float) -> np.ndarray:
+        calls[0] += 1
+        return rhs(spectra, strain) * (np.nan if calls[0] == 4 else 1.0)  # a stage of step 1
+
+    monkeypatch.setattr(box, "rhs", poisoned)
+    res = run(box, initial, 0.02, [0.02], rtol=1e-6)
+    assert res.status == "tau_end" and res.stats["rejected"] >= 1
+    assert np.abs(res.nu - clean.nu).max() <= 1e-5 * np.abs(clean.nu).max()
