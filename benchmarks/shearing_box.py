@@ -128,8 +128,9 @@ def budget_run(nx: int, ny: int, budget: float) -> dict:
 
     res = box.run(initial, 1e5, [1e5], rtol=1e-5, progress=progress)
     wall = time.perf_counter() - started
+    ended = f"the {budget:g} s budget" if res.status == "interrupted" else res.message
     return {"grid": f"{nx} × {ny}", "tau": reached[0], "wall": wall, "steps": res.stats["steps"],
-            "transient": transient[0]}  # fmt: skip
+            "transient": transient[0], "ended": ended}  # fmt: skip
 
 
 def tolerance(nx: int, ny: int) -> list[dict]:
@@ -182,21 +183,21 @@ def main() -> None:
         "",
         f"## How far a run gets in {budget:g} s (from τ = 0, rtol 10⁻⁵)",
         "",
-        "| grid | τ reached (of 10⁵) | steps | wall (s) | the transient τ ≤ 2 took (s) |",
-        "|---|---|---|---|---|",
+        "| grid | τ reached (of 10⁵) | steps | wall (s) | the transient τ ≤ 2 took (s) | ended |",
+        "|---|---|---|---|---|---|",
     ]
     for nx, ny in ((32, 32),) if args.quick else ((64, 64), (128, 128)):
         r = budget_run(nx, ny, budget)
         lines.append(
             f"| {r['grid']} | {r['tau']:.4g} | {r['steps']} | {r['wall']:.0f} "
-            f"| {r['transient']:.0f} |"
+            f"| {r['transient']:.0f} | {r['ended']} |"
         )
         print(lines[-1], flush=True)
     lines += [
         "",
         "## Tolerance (32 × 64, envelope Ā at τ = 0.16 against rtol 10⁻⁷)",
         "",
-        "| rtol | steps | wall (s) | rms Ā | max |Ā − Ā_ref| / max |Ā_ref| |",
+        "| rtol | steps | wall (s) | rms Ā | max abs(Ā − Ā_ref) / max abs(Ā_ref) |",
         "|---|---|---|---|---|",
     ]
     for row in tolerance(*((16, 32) if args.quick else (32, 64))):
