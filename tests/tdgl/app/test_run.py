@@ -156,8 +156,12 @@ def test_interrupted_run_leaves_a_readable_file_and_resume_matches(tmp_path, mon
             interrupt_while_stepping(m, at=3)
         else:
             interrupt_on_append(m, at=3, hard=how == "mid-write")
-        part = run.run(scene, out=tmp_path / "part", progress=False, plots=False)
-    assert part.status == "interrupted"
+        handler = signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a fresh process
+        try:
+            part = run.run(scene, out=tmp_path / "part", progress=False, plots=False)
+        finally:
+            signal.signal(signal.SIGINT, handler)
+    assert part.status == "interrupted", (part.stop, handler)  # the handler found, if it fails
     times, data = read(tmp_path / "part" / run.FILENAME)
     assert len(times) == (2 if how == "mid-write" else 3) and np.all(np.isfinite(data))
     resumed = run.run(scene, out=tmp_path / "part", resume=True, progress=False, plots=False)
