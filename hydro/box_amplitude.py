@@ -22,6 +22,8 @@ a whole number M ≥ 1 of carrier wavelengths, L_y = 2πM/k; Ā varies along ζ 
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from .dns import T_FACTORS, LayeringDNS
@@ -59,7 +61,7 @@ def fields_from_amplitude(box: ShearingBoxDNS, amplitude: np.ndarray, q: float) 
     if amplitude.shape != tuple(box.grid_.points) or not np.all(np.isfinite(amplitude)):
         msg = f"amplitude must be finite with shape {tuple(box.grid_.points)}"
         raise ValueError(msg)
-    scale = _density_scale(box, q)
+    scale = _density_scale(carrier(box, q))
     _, y = box.grid()
     wave = np.sqrt(box.eps) * scale * amplitude * np.exp(1j * box.eps * q * y)
     right, _ = layering_modes(box)
@@ -83,15 +85,17 @@ def envelope(box: ShearingBoxDNS, fields: dict[str, np.ndarray], q: float) -> np
     full[nx // 2 + 1 :] = np.conj(density[1 : (nx + 1) // 2][::-1][:, -index_y]) * band
     _, y = box.grid()
     analytic = np.fft.ifft2(full)
-    return analytic * np.exp(-1j * box.eps * q * y) / (np.sqrt(box.eps) * _density_scale(box, q))
+    return analytic * np.exp(-1j * box.eps * q * y) / (np.sqrt(box.eps) * _density_scale(layer))
 
 
+@lru_cache(maxsize=8)
 def layering_modes(box: ShearingBoxDNS) -> tuple[np.ndarray, np.ndarray]:
     """The right and left eigenvectors of every mode's block 𝓛0(k_x, k_y)
     (:meth:`ShearingBoxDNS.blocks` at zero strain, conservative variables) on the layering
     branch — the eigenvalue of largest real part, as in :class:`~hydro.dns.LayeringDNS` —
     the right one scaled to a unit density component, the left one to left·right = 1; zero
-    for the mean mode. Each of shape (4, N_x//2 + 1, N_y)."""
+    for the mean mode. Each of shape (4, N_x//2 + 1, N_y), read-only (cached per box: a batched
+    eigen-decomposition of every block, which each projection would otherwise repeat)."""
     lam, vectors = np.linalg.eig(box.blocks(0.0))
     branch = np.argmax(lam.real, axis=-1)[..., None, None]
     right = np.take_along_axis(vectors, branch, axis=-1)[..., 0]
@@ -99,10 +103,12 @@ def layering_modes(box: ShearingBoxDNS) -> tuple[np.ndarray, np.ndarray]:
     density = right[..., :1]
     right, left = right / density, left[..., 0, :] * density
     right[0, 0] = left[0, 0] = 0.0
-    return np.moveaxis(right, -1, 0), np.moveaxis(left, -1, 0)
+    right, left = np.moveaxis(right, -1, 0), np.moveaxis(left, -1, 0)
+    right.flags.writeable = left.flags.writeable = False
+    return right, left
 
 
-def _density_scale(box: ShearingBoxDNS, q: float) -> complex:
+def _density_scale(layer: LayeringDNS) -> complex:
     """T_ν φ̄_ν: the density component of the carrier's unit eigenvector (eq:neutral)."""
-    right, _ = carrier(box, q).eigenvectors
+    right, _ = layer.eigenvectors
     return T_FACTORS[0] * right[0]

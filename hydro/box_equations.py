@@ -38,7 +38,7 @@ import numpy as np
 from coefficients.closure import Closure
 from coefficients.jets import Jet
 
-from .equations import transport
+from .equations import primitive, transport
 
 Field = np.ndarray | Jet
 Derivative = Callable[[Field], Field]
@@ -61,11 +61,7 @@ class BoxFlux:
     chi_prefactor: float
     closure: Closure
 
-    def primitive(self, c: list[Field]) -> list[Field]:
-        """(ν, u − εy, w, θ) from (ν, m, n, E)."""
-        nu, m, n, energy = c
-        inv = 1.0 / nu
-        return [nu, m * inv, n * inv, 2.0 * energy * inv]
+    primitive = staticmethod(primitive)
 
     def fluxes(
         self, c: list[Field], dx: Derivative, dy: Derivative

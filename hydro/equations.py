@@ -71,6 +71,13 @@ def transport(nu: Field, e: float, closure: Closure) -> dict[str, Field]:
     return closure.values(nu, e)
 
 
+def primitive(c: list[Field]) -> list[Field]:
+    """(ν, u − εy, w, θ) from the conservative (ν, m, n, E) (1D and 2D alike)."""
+    nu, m, n, energy = c
+    inv = 1.0 / nu
+    return [nu, m * inv, n * inv, 2.0 * energy * inv]
+
+
 @dataclass(frozen=True)
 class FluxForm:
     """The discretised right-hand side of eq:hy1–eq:hy4 at ∂x = 0 (module docstring).
@@ -89,11 +96,7 @@ class FluxForm:
     chi_prefactor: float
     closure: Closure
 
-    def primitive(self, c: list[Field]) -> list[Field]:
-        """(ν, u − εy, w, θ) from (ν, m, n, E)."""
-        nu, m, n, energy = c
-        inv = 1.0 / nu
-        return [nu, m * inv, n * inv, 2.0 * energy * inv]
+    primitive = staticmethod(primitive)
 
     def fluxes(self, c: list[Field]) -> dict[str, Field]:
         """P_xy, P_yy, q_y, χ and the gradients ∂_y u, ∂_y w at the state c."""
