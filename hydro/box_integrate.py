@@ -72,6 +72,138 @@ def _apply(inverse: np.ndarray, vector: np.ndarray) -> np.ndarray:
     return np.einsum("xyab,bxy->axy", inverse, vector)
 
 
+class BoxStepper:
+    """The adaptive integration of one box, advanced to one target time after another.
+
+    Its state — τ, the spectra of c − c0, the strain S since the last remap and the next trial
+    step h — is all the integration depends on: a stepper rebuilt from a stored state
+    (:meth:`state`) takes exactly the steps the original would have taken (the right-hand side
+    at the state and W are recomputed from it), which is what makes a stored run resumable.
+
+    Args:
+        box: the discretisation.
+        spectra: the spectra of c − c0 (:meth:`ShearingBoxDNS.conservative`) at τ.
+        tau: the time τ = ε²t of ``spectra``.
+        strain: S at τ (0 where the laboratory and sheared grids coincide).
+        h: the first trial step (> 0).
+        rtol: relative tolerance (of the deviation from uniform shear).
+        atol: absolute tolerance (in units of the fields' natural scales, per mode).
+        method: the Rosenbrock–W method, a name of :data:`hydro.rosenbrock.TABLEAUS`.
+
+    Attributes:
+        stats: steps, rejected steps, right-hand sides, block evaluations and remaps so far.
+    """
+
+    def __init__(
+        self,
+        box: ShearingBoxDNS,
+        spectra: np.ndarray,
+        *,
+        tau: float = 0.0,
+        strain: float = 0.0,
+        h: float,
+        rtol: float = 1e-6,
+        atol: float = 1e-12,
+        method: str = METHOD,
+    ) -> None:
+        if method not in TABLEAUS:
+            msg = f"method = {method!r} is not one of {tuple(TABLEAUS)}"
+            raise ValueError(msg)
+        self.box, self.tableau = box, TABLEAUS[method]
+        self.rtol = real_scalar("rtol", rtol, positive=True)
+        self.atol = real_scalar("atol", atol, positive=True)
+        self.tau = real_scalar("tau", tau)
+        self.strain = real_scalar("strain", strain)
+        self.h = real_scalar("h", h, positive=True)
+        self.y = np.array(spectra, dtype=complex)
+        self.stats = {"steps": 0, "rejected": 0, "rhs": 0, "blocks": 0, "remaps": 0}
+        self._f0: np.ndarray | None = None
+
+    def state(self) -> tuple[float, np.ndarray, float, float]:
+        """(τ, spectra, S, next trial step h): what a resumed stepper starts from."""
+        return self.tau, self.y, self.strain, self.h
+
+    def primitive(self) -> dict[str, np.ndarray]:
+        """The primitive deviations of the current state on the laboratory grid."""
+        return self.box.primitive(self.y, self.strain)
+
+    def advance(
+        self, target: float, progress: Callable[[float], None] | None = None
+    ) -> tuple[str, str]:
+        """Step until τ = ``target`` (the last step ends on it).
+
+        Args:
+            target: the time to reach (≥ τ).
+            progress: called with τ after every accepted step.
+
+        Returns:
+            ("tau_end", "") when reached, or ("failed", why): a non-physical state or a step
+            collapsed below 10⁻¹² of the time; the state is then the last accepted one. A
+            KeyboardInterrupt leaves the state of the last accepted step.
+        """
+        box, tableau, grid = self.box, self.tableau, self.box.grid_
+        exponent = -1.0 / tableau.order
+        weights = 1.0 / box.scales[:, None, None]
+        count = float(np.sqrt(self.y[0].size))
+        eye = np.eye(4)
+        floor = 1e-12 * max(abs(target), 1.0)
+        if self._f0 is None:
+            self._f0 = box.rhs(self.y, self.strain)
+            self.stats["rhs"] += 1
+        while self.tau < target - 1e-14 * max(abs(target), 1.0):
+            tau, y, strain = self.tau, self.y, self.strain
+            h = min(self.h, target - tau)
+            end_strain = strain + h / box.eps
+            w = box.blocks(strain + 0.5 * h / box.eps)
+            inverse = np.linalg.inv(eye - tableau.gamma * h * w)
+            column = _MeanColumn.where_needed(box, y, tableau.gamma * h)
+            self.stats["blocks"] += 1
+
+            def rhs(
+                t: float, state: np.ndarray, s0: float = strain, t0: float = tau
+            ) -> np.ndarray:
+                return box.rhs(state, s0 + (t - t0) / box.eps)
+
+            with np.errstate(all="ignore"):  # a non-finite stage is a rejected step (below)
+                new, error = step(
+                    tableau, rhs, tau, y, h,
+                    lambda v, m=inverse, c=column: c.solve(v, _apply(m, v)),
+                    lambda v, m=w, c=column: c.multiply(v, _apply(m, v)),
+                    first=self._f0,
+                )  # fmt: skip
+            self.stats["rhs"] += tableau.stages - 1
+            new = new * grid.mask(end_strain)
+            error = column.solve(error, _apply(inverse, error))  # stiff parts filtered out
+            size = np.sqrt(np.sum(np.abs(y * weights) ** 2))
+            norm = np.sqrt(np.sum(np.abs(error * weights) ** 2)) / (
+                self.rtol * size + self.atol * count
+            )
+            reason = None if norm <= 1.0 else "the step collapsed"
+            if reason is None:
+                reason = _unphysical(box, new)
+            if reason is not None:
+                self.stats["rejected"] += 1
+                shrink = SAFETY * norm**exponent if 1.0 < norm < np.inf else GROWTH[0]
+                self.h = h * max(GROWTH[0], shrink)
+                if self.h < floor:
+                    return "failed", f"{reason} at τ = {tau:.6g}"
+                continue
+            lengths = int(np.rint(end_strain / grid.remap_strain))
+            if lengths:
+                new = grid.remap(new, lengths)
+                end_strain -= lengths * grid.remap_strain
+                self.stats["remaps"] += 1
+            grown = min(GROWTH[1], SAFETY * norm**exponent) if norm > 0 else GROWTH[1]
+            self.tau, self.y, self.strain, self.h = tau + h, new, end_strain, h * grown
+            self._f0 = None  # the state changed: its right-hand side is stale until computed
+            self.stats["steps"] += 1
+            if progress is not None:
+                progress(self.tau)
+            self._f0 = box.rhs(self.y, self.strain)
+            self.stats["rhs"] += 1
+        return "tau_end", ""
+
+
 def run(
     box: ShearingBoxDNS,
     initial: dict[str, np.ndarray],
@@ -85,7 +217,8 @@ def run(
     progress: Callable[[float], None] | None = None,
 ) -> BoxRun:
     """Integrate from the primitive deviations ``initial`` (laboratory frame, τ = 0) to
-    ``tau_end``, storing the fields at ``outputs`` (ascending, in [0, tau_end]).
+    ``tau_end``, storing the fields at ``outputs`` (ascending, in [0, tau_end]); the steps
+    are those of one :class:`BoxStepper` advanced to each output time in turn.
 
     Args:
         box: the discretisation.
@@ -102,13 +235,6 @@ def run(
         :class:`BoxRun`.
     """
     tau_end = real_scalar("tau_end", tau_end, positive=True)
-    if method not in TABLEAUS:
-        msg = f"method = {method!r} is not one of {tuple(TABLEAUS)}"
-        raise ValueError(msg)
-    tableau = TABLEAUS[method]
-    exponent = -1.0 / tableau.order
-    rtol = real_scalar("rtol", rtol, positive=True)
-    atol = real_scalar("atol", atol, positive=True)
     times = np.asarray(outputs, dtype=float)
     if times.ndim != 1 or times.size == 0 or np.any(np.diff(times) < 0):
         msg = f"outputs must be an ascending 1-D list of times, got {outputs!r}"
@@ -119,89 +245,25 @@ def run(
             f"{times.max():g}"
         )
         raise ValueError(msg)
-    grid = box.grid_
-    y = box.conservative(initial)
-    weights = 1.0 / box.scales[:, None, None]
-    count = float(np.sqrt(y[0].size))
-    eye = np.eye(4)
-    tau, strain, h = 0.0, 0.0, (h0 or 1e-4 * tau_end)
-    stats = {"steps": 0, "rejected": 0, "rhs": 0, "blocks": 0, "remaps": 0}
+    h = real_scalar("h0", h0, positive=True) if h0 is not None else 1e-4 * tau_end
+    stepper = BoxStepper(box, box.conservative(initial), h=h, rtol=rtol, atol=atol, method=method)
     frames: list[dict[str, np.ndarray]] = []
-    stored: list[float] = []
-    started = time.perf_counter()
     status, message = "tau_end", f"reached τ = {tau_end:.6g}"
-    pending = list(times)
-
-    def store() -> None:
-        while pending and pending[0] <= tau + 1e-12 * max(1.0, tau_end):
-            frames.append(box.primitive(y, strain))
-            stored.append(pending.pop(0))
-
-    store()
+    started = time.perf_counter()
     try:
-        f0 = box.rhs(y, strain)
-        stats["rhs"] += 1
-        while tau < tau_end * (1 - 1e-14):
-            target = min(tau_end, pending[0]) if pending else tau_end
-            h = min(h, target - tau)
-            end_strain = strain + h / box.eps
-            w = box.blocks(strain + 0.5 * h / box.eps)
-            inverse = np.linalg.inv(eye - tableau.gamma * h * w)
-            column = _MeanColumn.where_needed(box, y, tableau.gamma * h)
-            stats["blocks"] += 1
-
-            def rhs(
-                t: float, state: np.ndarray, s0: float = strain, t0: float = tau
-            ) -> np.ndarray:
-                return box.rhs(state, s0 + (t - t0) / box.eps)
-
-            with np.errstate(all="ignore"):  # a non-finite stage is a rejected step (below)
-                new, error = step(
-                    tableau, rhs, tau, y, h,
-                    lambda v, m=inverse, c=column: c.solve(v, _apply(m, v)),
-                    lambda v, m=w, c=column: c.multiply(v, _apply(m, v)),
-                    first=f0,
-                )  # fmt: skip
-            stats["rhs"] += tableau.stages - 1
-            new = new * grid.mask(end_strain)
-            error = column.solve(error, _apply(inverse, error))  # stiff parts filtered out
-            size = np.sqrt(np.sum(np.abs(y * weights) ** 2))
-            norm = np.sqrt(np.sum(np.abs(error * weights) ** 2)) / (rtol * size + atol * count)
-            if not np.isfinite(norm):
-                norm = np.inf
-            if norm > 1.0:
-                stats["rejected"] += 1
-                h *= max(GROWTH[0], SAFETY * norm**exponent) if np.isfinite(norm) else GROWTH[0]
-                if h < 1e-12 * max(tau_end, 1.0):
-                    status, message = "failed", f"the step collapsed at τ = {tau:.6g}"
-                    break
-                continue
-            reason = _unphysical(box, new)
-            if reason is not None:
-                stats["rejected"] += 1
-                h *= GROWTH[0]
-                if h < 1e-12 * max(tau_end, 1.0):
-                    status, message = "failed", f"{reason} at τ = {tau:.6g}"
-                    break
-                continue
-            tau, y, strain = tau + h, new, end_strain
-            stats["steps"] += 1
-            lengths = int(np.rint(strain / grid.remap_strain))
-            if lengths:
-                y = grid.remap(y, lengths)
-                strain -= lengths * grid.remap_strain
-                stats["remaps"] += 1
-            store()
-            if progress is not None:
-                progress(tau)
-            f0 = box.rhs(y, strain)
-            stats["rhs"] += 1
-            h *= min(GROWTH[1], SAFETY * norm**exponent) if norm > 0 else GROWTH[1]
+        for target in [*times, tau_end]:
+            outcome, why = stepper.advance(float(target), progress)
+            if outcome != "tau_end":
+                status, message = outcome, why
+                break
+            if len(frames) < times.size:
+                frames.append(stepper.primitive())
     except KeyboardInterrupt:
-        status, message = "interrupted", f"interrupted (Ctrl-C) at τ = {tau:.6g}"
-    stats["wall_s"] = time.perf_counter() - started
+        status, message = "interrupted", f"interrupted (Ctrl-C) at τ = {stepper.tau:.6g}"
+    stats = {**stepper.stats, "wall_s": time.perf_counter() - started}
     fields = {n: np.array([f[n] for f in frames]) for n in FIELDS}
-    return BoxRun(np.array(stored), **fields, status=status, message=message, stats=stats)
+    tau = times[: len(frames)]
+    return BoxRun(tau, **fields, status=status, message=message, stats=stats)
 
 
 class _MeanColumn:
