@@ -3,11 +3,12 @@
 Run: ``python examples/shearing_box_2d.py [OUT.png] [--quick]`` (default
 docs/figures/shearing_box_2d.png; prints the table of docs/hydro.md, "The 2D question").
 
-One initial amplitude field Ā(ξ) — seeded complex noise of rms 10⁻², Gaussian-filtered over
-one critical wavelength λ along the flow, uniform across it — starts three models at
-e = 0.99, ν0 = 0.4, ε = 0.01 in a box of 10λ × λ (x along the flow, y across):
+One initial amplitude field Ā(ξ, ζ) — seeded complex noise of rms 10⁻², Gaussian-filtered over
+one critical wavelength λ along both axes and kept in the envelope's band across the flow
+(|k_ζ| < q_c/2) — starts three models at e = 0.99, ν0 = 0.4, ε = 0.01 in a box of 8λ × 4λ
+(x along the flow, y across):
 
-* the shearing-box DNS (:class:`hydro.ShearingBoxDNS`, 32 × 32 modes, ROS34PW2 at
+* the shearing-box DNS (:class:`hydro.ShearingBoxDNS`, 32 × 64 modes, ROS34PW2 at
   rtol 10⁻⁵), started on the slow manifold (:func:`hydro.box_amplitude.fields_from_amplitude`)
   and projected back onto the layering mode (:func:`hydro.box_amplitude.envelope`) at the
   times the box has been sheared by whole lengths (τ = n·ε L_x/L_y);
@@ -17,14 +18,8 @@ e = 0.99, ν0 = 0.4, ε = 0.01 in a box of 10λ × λ (x along the flow, y acros
 * the same equation with the hydrodynamics' σ, d, β, γ (:func:`hydro.tdgl_coefficients`) and
   the paper's d̄1, d̄2.
 
-Measures of the ξ-structure of Ā(ξ) (ζ-averaged; the box holds one wavelength across the
-flow, so Ā does not vary along ζ): the ξ-coherence C = |⟨Ā⟩_ξ|²/⟨|Ā|²⟩_ξ (1: bands parallel
-to the flow, ~1/N for independent columns); the correlation length ℓ_ξ = 2π/k_rms with
-k_rms² the |Â|²-weighted mean of k_x² (x units, infinite for a ξ-independent Ā); the band
-tilt atan(⟨k_x⟩/k) with ⟨k_x⟩ the |Â|²-weighted mean (signed: the shear treats the two
-tilts differently); and the short-ξ fraction, the share of |Â|² at |k_x| ≥ 2/λ (ξ-wavelengths
-below πλ, e^{-4} of the initial spectrum's peak), which the TDGL's anti-diffusion d̄1 < 0 would
-make grow.
+The measures of the ξ-structure of Ā (coherence C, correlation length ℓ_ξ, band tilt, short-ξ
+fraction) are those of :func:`hydro.box_amplitude.structure`.
 """
 
 from __future__ import annotations
@@ -40,7 +35,7 @@ import tdgl
 from coefficients import GranularShear
 from hydro import ShearingBoxDNS, tdgl_coefficients
 from hydro.blas import one_blas_thread
-from hydro.box_amplitude import envelope, fields_from_amplitude
+from hydro.box_amplitude import envelope, fields_from_amplitude, structure
 from hydro.box_integrate import run
 from tdgl.analysis import figures
 from tdgl.app.problem import noise
@@ -50,21 +45,6 @@ NOISE = 1e-2
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_OUT = ROOT / "docs" / "figures" / "shearing_box_2d.png"
 NAMES = ("nu", "u", "w", "theta")
-
-
-def structure(a: np.ndarray, dx: float, k: float, wavelength: float) -> dict[str, float]:
-    """C, ℓ_ξ, tilt and short-ξ fraction of an envelope Ā[x, ζ] (module docstring)."""
-    power = (np.abs(np.fft.fft(a, axis=0)) ** 2).sum(axis=1)
-    kx = 2.0 * np.pi * np.fft.fftfreq(a.shape[0], dx)
-    total = power.sum()
-    k_rms = np.sqrt((kx**2 * power).sum() / total)
-    return {
-        "rms": float(np.sqrt(np.mean(np.abs(a) ** 2))),
-        "coherence": float(np.sum(np.abs(a.mean(axis=0)) ** 2) * a.shape[0] / total * a.shape[0]),
-        "length": float(2.0 * np.pi / k_rms) if k_rms > 0 else np.inf,
-        "tilt": float(np.degrees(np.arctan((kx * power).sum() / total / k))),
-        "short": float(power[np.abs(kx) >= 2.0 / wavelength].sum() / total),
-    }
 
 
 def _tdgl_run(coefficients, state: pde.ScalarField, times: list[float]) -> dict:
@@ -142,7 +122,7 @@ def compare(
     }
     dx = box.grid_.lengths[0] / nx
     for model in models.values():
-        model["structure"] = [structure(a, dx, k, wavelength) for a in model["a"]]
+        model["structure"] = [structure(a, dx, k) for a in model["a"]]
     window = tdgl.plan_hybrid(
         tdgl.HybridTDGL.from_coefficients(paper), grid.shape, grid.discretization,
         "spectral", (0.0, transient[-1]), hybrid_tol=1e-7, illposed="allow",
@@ -157,6 +137,7 @@ def compare(
         "illposed": [(float(a), float(b)) for a, b, _ in window],
         "stats": stats,
         "box": (mx * wavelength, my * wavelength, nx, ny),
+        "wavelength": wavelength,
         "rtol": rtol,
     }
 
@@ -213,7 +194,7 @@ def table(data: dict) -> list[str]:
     """The rows of docs/hydro.md's table: each model's measures at each output time."""
     rows = ["| model | τ | rms Ā | C | ℓ_ξ / λ | tilt (°) | short-ξ fraction |",
             "|---|---|---|---|---|---|---|"]  # fmt: skip
-    wavelength = data["box"][1]
+    wavelength = data["wavelength"]
     for name, model in data["models"].items():
         for tau, s in zip(model["tau"], model["structure"], strict=True):
             length = s["length"] / wavelength

@@ -112,3 +112,35 @@ def _density_scale(layer: LayeringDNS) -> complex:
     """T_ν φ̄_ν: the density component of the carrier's unit eigenvector (eq:neutral)."""
     right, _ = layer.eigenvectors
     return T_FACTORS[0] * right[0]
+
+
+def structure(amplitude: np.ndarray, dx: float, k: float) -> dict[str, float]:
+    """Measures of the ξ-structure of an envelope Ā[x, y] (:func:`envelope`; x along the
+    flow with spacing ``dx`` in particle diameters, k = εq the carrier):
+
+    * ``rms``: the rms of |Ā|;
+    * ``coherence`` C = Σ_y|⟨Ā⟩_x|² / ⟨|Ā|²⟩ — 1 for bands parallel to the flow (Ā independent
+      of x), ~1/N_x for independent columns;
+    * ``length`` ℓ_ξ = 2π/k_rms, k_rms² the |Â|²-weighted mean of k_x² (∞ for an
+      x-independent Ā), in particle diameters;
+    * ``tilt``: the band orientation atan(⟨k_x⟩/k) in degrees, ⟨k_x⟩ the |Â|²-weighted mean
+      (signed: the shear treats the two tilts differently);
+    * ``short``: the share of |Â|² at |k_x| ≥ 2/λ (ξ-wavelengths below πλ, λ = 2π/k), what
+      the TDGL's anti-diffusion d̄1 < 0 would make grow.
+    """
+    a = np.asarray(amplitude)
+    power = (np.abs(np.fft.fft(a, axis=0)) ** 2).sum(axis=1)
+    kx = 2.0 * np.pi * np.fft.fftfreq(a.shape[0], dx)
+    total = power.sum()
+    if total == 0.0:
+        nan = float("nan")
+        return {"rms": 0.0, "coherence": nan, "length": nan, "tilt": nan, "short": nan}
+    k_rms = np.sqrt((kx**2 * power).sum() / total)
+    wavelength = 2.0 * np.pi / k
+    return {
+        "rms": float(np.sqrt(np.mean(np.abs(a) ** 2))),
+        "coherence": float(np.sum(np.abs(a.mean(axis=0)) ** 2) * a.shape[0] ** 2 / total),
+        "length": float(2.0 * np.pi / k_rms) if k_rms > 0 else np.inf,
+        "tilt": float(np.degrees(np.arctan((kx * power).sum() / total / k))),
+        "short": float(power[np.abs(kx) >= 2.0 / wavelength].sum() / total),
+    }

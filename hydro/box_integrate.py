@@ -91,7 +91,8 @@ class BoxStepper:
         method: the Rosenbrock–W method, a name of :data:`hydro.rosenbrock.TABLEAUS`.
 
     Attributes:
-        stats: steps, rejected steps, right-hand sides, block evaluations and remaps so far.
+        stats: steps, rejected steps, right-hand sides, block evaluations, remaps and steps
+            with the dense column of :class:`_MeanColumn` so far.
     """
 
     def __init__(
@@ -116,7 +117,7 @@ class BoxStepper:
         self.strain = real_scalar("strain", strain)
         self.h = real_scalar("h", h, positive=True)
         self.y = np.array(spectra, dtype=complex)
-        self.stats = {"steps": 0, "rejected": 0, "rhs": 0, "blocks": 0, "remaps": 0}
+        self.stats = {"steps": 0, "rejected": 0, "rhs": 0, "blocks": 0, "remaps": 0, "dense": 0}
         self._f0: np.ndarray | None = None
 
     def state(self) -> tuple[float, np.ndarray, float, float]:
@@ -158,6 +159,7 @@ class BoxStepper:
             inverse = np.linalg.inv(eye - tableau.gamma * h * w)
             column = _MeanColumn.where_needed(box, y, tableau.gamma * h)
             self.stats["blocks"] += 1
+            self.stats["dense"] += isinstance(column, _MeanColumn)
 
             def rhs(
                 t: float, state: np.ndarray, s0: float = strain, t0: float = tau

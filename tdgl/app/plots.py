@@ -64,14 +64,16 @@ def plot_amplitude(
     point: str,
     path: Path,
     bound: tuple[float, str] = (np.inf, ""),
+    what: str | None = None,
 ) -> Path:
     """|Ā| and arg Ā of one frame (1D: against ζ; 2D: images over (ξ, ζ), flow along ξ).
 
-    In 1D the stop bound ``(amplitude, reason)`` of the run is drawn on the |Ā| panel.
+    In 1D the stop bound ``(amplitude, reason)`` of the run is drawn on the |Ā| panel;
+    ``what`` replaces the title's first line (default: the last frame of a TDGL run).
     """
     magnitude = np.abs(data)
     phase = np.where(magnitude > PHASE_FLOOR * magnitude.max(), np.angle(data), np.nan)
-    what = f"amplitude Ā of the last frame, τ = {tau:.6g}"
+    what = what or f"amplitude Ā of the last frame, τ = {tau:.6g}"
     if data.ndim == 1:
         fig = figures.new_figure(11, 4.2)
         zeta = refined_centres(data.shape[0], lengths[0], 1)
@@ -101,13 +103,14 @@ def plot_amplitude(
 
 
 def plot_area_fraction(
-    field: AreaFraction, nu0: float, tau: float, point: str, path: Path
+    field: AreaFraction, nu0: float, tau: float, point: str, path: Path, what: str | None = None
 ) -> Path:
-    """δν(x, y) = ν − ν0 = 2ε^{1/2} Re(Ā ν_qc e^{i q_c ζ}) against x = ξ/ε, y = ζ/ε."""
+    """δν(x, y) = ν − ν0 = 2ε^{1/2} Re(Ā ν_qc e^{i q_c ζ}) against x = ξ/ε, y = ζ/ε (or the
+    DNS's δν, titled ``what``)."""
     y = field.zeta / field.eps
     delta = field.nu - nu0
     label = f"δν = ν − ν0 (area fraction, ν0 = {nu0:g})"
-    what = f"reconstructed area fraction at τ = {tau:.6g}"
+    what = what or f"reconstructed area fraction at τ = {tau:.6g}"
     if field.xi is None:
         fig = figures.new_figure(9, 4.5)
         ax = fig.subplots()

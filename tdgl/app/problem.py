@@ -82,7 +82,7 @@ def build(scene: Scene, guard: Callable[[Estimate], None] | None = None) -> Prob
         guard(resource_estimate(scene, carrier))
     grid = _grid(scene, carrier)
     _check_resolution(scene, eq, grid)
-    state = _initial_state(scene, grid, unit(scene, _q_c(scene, carrier)))
+    state = initial_state(scene, grid, unit(scene, _q_c(scene, carrier)))
     options: dict[str, Any] = {
         "tolerance": scene.solver.tolerance,
         "dt": scene.time.dt,
@@ -226,7 +226,7 @@ def _check_resolution(scene: Scene, eq: Any, grid: pde.CartesianGrid) -> None:
             raise SceneError(msg)
 
 
-def _initial_state(scene: Scene, grid: pde.CartesianGrid, scale: float) -> pde.ScalarField:
+def initial_state(scene: Scene, grid: pde.CartesianGrid, scale: float) -> pde.ScalarField:
     """The initial field; lengths (correlation, center, width) in the scene's unit."""
     ini = scene.initial
     coords = [grid.cell_coords[..., i] for i in range(grid.dim)]

@@ -30,6 +30,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pde
@@ -42,6 +43,9 @@ from .problem import VALIDITY_BOUND, Problem, build, lengths
 from .progress import compile_status, run_bar, stopped
 from .runfile import RunFile, RunFileError
 from .scene import Scene, SceneError, differences, flat, parameter_point, scene_from_dict
+
+if TYPE_CHECKING:
+    from .box_job import BoxResult
 
 FILENAME = "run.h5"
 PLOTS = ("amplitude.png", "area_fraction.png", "history.png")
@@ -123,8 +127,9 @@ def run(
     plots: bool | None = None,
     started: float | None = None,
     max_memory: float | None = None,
-) -> RunResult:
-    """Run a scene (or resume it) and write ``run.h5`` and the plots.
+) -> RunResult | BoxResult:
+    """Run a scene (or resume it) and write ``run.h5`` and the plots (a shearing-box scene:
+    :mod:`tdgl.app.box_job`).
 
     The output directory is locked for the whole run (:mod:`tdgl.app.lock`): a second
     process on it fails at once and changes nothing.
@@ -160,7 +165,7 @@ def run(
 def _run_in(
     scene: Scene, out: Path, overwrite: bool, resume: bool, progress: bool,
     plots: bool | None, started: float, max_memory: float | None,
-) -> RunResult:  # fmt: skip
+) -> RunResult | BoxResult:  # fmt: skip
     """Checks, build and run with the output directory locked."""
     path = out / FILENAME
     with output_lock(out):
@@ -174,10 +179,21 @@ def _run_in(
                     "replace it or --resume to continue it"
                 )
                 raise OutputExistsError(msg)
-        problem = build(scene, guard=lambda need: resources.check(need, out, max_memory))
+
+        def guard(need: resources.Estimate) -> None:
+            resources.check(need, out, max_memory)
+
+        if scene.is_box:
+            from . import box_job
+
+            problem = box_job.build(scene, guard, max_memory)
+        else:
+            problem = build(scene, guard)
         if not resume:
             for name in (FILENAME, *PLOTS):
                 (out / name).unlink(missing_ok=True)
+        if scene.is_box:
+            return box_job.run_locked(problem, path, resume, progress, plots, started)
         return _run_locked(problem, path, resume, progress, plots, started)
 
 
@@ -414,8 +430,12 @@ def _plots(problem: Problem, path: Path) -> list[Path]:
     return files
 
 
-def summary(result: RunResult) -> str:
+def summary(result: RunResult | BoxResult) -> str:
     """The run's report: what was computed, what was skipped and why, where the files are."""
+    if not isinstance(result, RunResult):
+        from .box_job import summary as box_summary
+
+        return box_summary(result)
     p, scene = result.problem, result.problem.scene
     grid = p.state.grid
     shape = " × ".join(str(n) for n in grid.shape)

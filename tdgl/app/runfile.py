@@ -5,12 +5,15 @@ Layout (readable by ``pde.FileStorage(path, write_mode="readonly")``): datasets 
 would try next from each frame (so that a resumed run takes the steps of the uninterrupted
 one); attributes, each JSON as py-pde writes them:
 ``field_attributes`` (the py-pde field of every frame), ``scene``, ``t_start``, ``status``,
-``stop``, ``breakdown`` and ``data_length``, the number of complete frames.
+``stop``, ``breakdown`` and ``data_length``, the number of complete frames. A run may store
+more per frame (the shearing box: its spectra, strain and laboratory fields) in further
+datasets of N rows, declared when the file is created (``extras``) and written with each frame.
 
-A frame is written data row first, then its time, then ``data_length``; the file is closed
-after every frame. A process stopped during a write (even ``kill -9``) therefore leaves at
-worst a row beyond ``data_length``, which every reader ignores (py-pde reads
-``min(len(times), data_length)`` frames) and the next append overwrites: nothing is repaired.
+A frame is written data row first (and its extra rows), then its time, then ``data_length``;
+the file is closed after every frame. A process stopped during a write (even ``kill -9``)
+therefore leaves at worst a row beyond ``data_length``, which every reader ignores (py-pde
+reads ``min(len(times), data_length)`` frames) and the next append overwrites: nothing is
+repaired.
 """
 
 from __future__ import annotations
@@ -44,16 +47,22 @@ class RunFile:
         self.path = Path(path)
 
     @classmethod
-    def create(cls, path: Path, state: pde.ScalarField, info: dict[str, Any]) -> RunFile:
-        """A new file (replacing any) for frames like ``state``, with the attributes ``info``."""
+    def create(
+        cls,
+        path: Path,
+        state: pde.ScalarField,
+        info: dict[str, Any],
+        extras: dict[str, tuple[tuple[int, ...], type]] | None = None,
+    ) -> RunFile:
+        """A new file (replacing any) for frames like ``state``, with the attributes ``info``
+        and, per frame, a row of shape and dtype ``extras[name]`` in dataset ``name``."""
         with h5py.File(path, "w") as f:
-            for name in ("times", STEPS):
-                f.create_dataset(name, shape=(0,), maxshape=(None,), dtype=float, chunks=(1,))
-            shape = state.data.shape
-            f.create_dataset(
-                "data", shape=(0, *shape), maxshape=(None, *shape), dtype=complex,
-                chunks=(1, *shape),
-            )  # fmt: skip
+            rows = {"times": ((), float), STEPS: ((), float), "data": (state.data.shape, complex)}
+            for name, (shape, dtype) in {**rows, **(extras or {})}.items():
+                f.create_dataset(
+                    name, shape=(0, *shape), maxshape=(None, *shape), dtype=dtype,
+                    chunks=(1, *shape),
+                )  # fmt: skip
             f.attrs["field_attributes"] = json.dumps(state.attributes_serialized)
             for key, value in {**info, FRAMES: 0}.items():
                 f.attrs[key] = json.dumps(value)
@@ -112,11 +121,13 @@ class RunFile:
         with h5py.File(self.path, "r") as f:
             return _frames(f)
 
-    def append(self, data: np.ndarray, t: float, dt_next: float) -> None:
-        """Write one frame: data row, the next step size, the time, then the frame count."""
+    def append(self, data: np.ndarray, t: float, dt_next: float, **extras: np.ndarray) -> None:
+        """Write one frame: data row, the extra rows, the next step size, the time, then the
+        frame count."""
         with h5py.File(self.path, "a") as f:
             n = _frames(f)
-            for name, value in (("data", data), (STEPS, dt_next), ("times", t)):
+            rows = [("data", data), *extras.items(), (STEPS, dt_next), ("times", t)]
+            for name, value in rows:
                 dataset = f[name]
                 if len(dataset) <= n:
                     dataset.resize((n + 1, *dataset.shape[1:]))
@@ -130,6 +141,12 @@ class RunFile:
             n = _frames(f)
             dt_next = float(f[STEPS][n - 1]) if STEPS in f and len(f[STEPS]) >= n else None
             return float(f["times"][n - 1]), np.array(f["data"][n - 1]), dt_next
+
+    def row(self, name: str, index: int = -1) -> np.ndarray:
+        """Row ``index`` of the per-frame dataset ``name`` (default: the last complete frame)."""
+        with h5py.File(self.path, "r") as f:
+            n = _frames(f)
+            return np.array(f[name][range(n)[index]])
 
     def history(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(times, max|Ā| of every frame, the last frame's data)."""

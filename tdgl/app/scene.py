@@ -13,6 +13,7 @@ against the diffusion length) live in :mod:`tdgl.app.problem`.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -20,11 +21,16 @@ from pathlib import Path
 from typing import Any
 
 from coefficients.closure import TRANSPORTS, Closure
+from coefficients.hydrodynamics import DISSIPATIONS
 from coefficients.radial import RADIAL_DISTRIBUTIONS
 from tdgl.analysis.figures import granular_point, model_name
 
 MIN_POINTS_PER_LENGTH = 4
 """The grid must have at least this many points per diffusion length √(|d|/|σ|)."""
+MIN_BOX_POINTS_PER_WAVELENGTH = 8
+"""The shearing box must have at least this many points per critical wavelength along y (the
+DNS resolves the carrier itself, and the 2/3 rule keeps a third of the modes for its
+harmonics)."""
 QUICK_POINTS = 32
 """Quick mode: at most this many points per axis (lengths shrink with the points)."""
 QUICK_INTERVALS = 2
@@ -92,8 +98,10 @@ class Equation:
     """Which TDGL equation, and what to do where the hybrid one is ill posed.
 
     Args:
-        kind: "layering" (1D, eq:red_TDGL3_layer / eq:GL5_red) or "hybrid" (2D,
-            eq:hybrid_GL3_red / eq:hybrid_GL5_red).
+        kind: "layering" (1D, eq:red_TDGL3_layer / eq:GL5_red), "hybrid" (2D,
+            eq:hybrid_GL3_red / eq:hybrid_GL5_red) or "shearing-box" (no TDGL: the
+            hydrodynamics eq:hy1–eq:hy4 themselves in a 2D Lees–Edwards box,
+            :class:`hydro.ShearingBoxDNS`, options in :class:`Box`; docs/scenes.md).
         order: "cubic" (γ = 0) or "cubic-quintic".
         illposed: "start-after" (start at the first time t_safe after which the run is well
             posed), "refuse" (stop with the intervals named) or "allow" (integrate through).
@@ -126,7 +134,9 @@ class Initial:
 
     Args:
         kind: "noise" (seeded complex Gaussian noise), "plane_wave" (a e^{i 2π m ζ/L_ζ}),
-            "bump" (a exp(−|z − z0|²/(2w²)) + background) or "file".
+            "bump" (a exp(−|z − z0|²/(2w²)) + background), "file", or (shearing box only)
+            "layer": the x-independent state (ν, u − εy, w, θ) of a ``.npy`` array of shape
+            (4, N_y) at ``path`` (a :class:`hydro.LayeringDNS` state) plus the noise.
         amplitude: a, the rms of the noise or the peak of the wave and the bump.
         seed: seed of numpy's default generator (noise).
         correlation: Gaussian correlation lengths of the noise per axis (0: white).
@@ -224,6 +234,24 @@ class Output:
 
 
 @dataclass(frozen=True)
+class Box:
+    """Options of the shearing-box DNS (``equation.kind = "shearing-box"``; docs/scenes.md).
+
+    Args:
+        method: the Rosenbrock–W method (:data:`hydro.rosenbrock.TABLEAUS`).
+        atol: absolute tolerance per mode, in the fields' natural scales (``solver.tolerance``
+            is the relative one).
+        dissipation: "paper" (D_χ = ε², the paper's convention) or "literal" (1 − e²).
+        dealias: the fraction of the largest wave number kept (the 2/3 rule).
+    """
+
+    method: str = "ROS34PW2"
+    atol: float = 1e-12
+    dissipation: str = "paper"
+    dealias: float = 2.0 / 3.0
+
+
+@dataclass(frozen=True)
 class Scene:
     """One run: model, equation, domain, initial condition, time, solver, stop, output.
 
@@ -241,12 +269,18 @@ class Scene:
     solver: Solver = field(default_factory=Solver)
     stop: Stop = field(default_factory=Stop)
     output: Output = field(default_factory=Output)
+    box: Box = field(default_factory=Box)
     base: str = "."
 
     @property
     def dim(self) -> int:
-        """int: 2 for the hybrid equation, 1 for the layering one"""
-        return 2 if self.equation.kind == "hybrid" else 1
+        """int: 1 for the layering equation, 2 for the hybrid one and the shearing box"""
+        return 1 if self.equation.kind == "layering" else 2
+
+    @property
+    def is_box(self) -> bool:
+        """bool: the scene runs the shearing-box DNS, not a TDGL equation"""
+        return self.equation.kind == "shearing-box"
 
     def to_dict(self) -> dict[str, Any]:
         """The scene as plain data (lists for tuples); :func:`scene_from_dict` inverts it."""
@@ -262,19 +296,27 @@ _SECTIONS: dict[str, type] = {
     "solver": Solver,
     "stop": Stop,
     "output": Output,
+    "box": Box,
 }
 _CHOICES = {
     "model.kind": ("granular", "coefficients"),
     "model.method": ("analytic", "numeric", "integrated", "dns"),
     "model.g": tuple(RADIAL_DISTRIBUTIONS),
     "model.transport": TRANSPORTS,
-    "equation.kind": ("layering", "hybrid"),
+    "equation.kind": ("layering", "hybrid", "shearing-box"),
     "equation.order": ("cubic", "cubic-quintic"),
     "equation.illposed": ("start-after", "refuse", "allow"),
     "domain.unit": ("zeta", "critical_wavelength"),
-    "initial.kind": ("noise", "plane_wave", "bump", "file"),
+    "initial.kind": ("noise", "plane_wave", "bump", "file", "layer"),
     "solver.symbols": ("spectral", "stencil"),
+    "box.dissipation": DISSIPATIONS,
 }
+TDGL_ONLY = (
+    "model.qx", "equation.order", "equation.illposed", "solver.symbols",
+    "solver.amplitude_bound", "solver.hybrid_tol", "solver.method",
+    "output.points_per_wavelength",
+)  # fmt: skip
+"""Keys a shearing-box scene does not use: set away from their defaults they are errors."""
 
 
 def _choices(key: str) -> tuple[str, ...] | None:
@@ -284,6 +326,10 @@ def _choices(key: str) -> tuple[str, ...] | None:
         from tdgl.core.stepping import scheme_names
 
         return scheme_names()
+    if key == "box.method":
+        from hydro.rosenbrock import TABLEAUS
+
+        return tuple(TABLEAUS)
     return _CHOICES.get(key)
 
 
@@ -300,6 +346,8 @@ _POSITIVE = {
     "solver.amplitude_bound",
     "solver.hybrid_tol",
     "output.points_per_wavelength",
+    "box.atol",
+    "box.dealias",
 }
 _NON_NEGATIVE = {
     "initial.amplitude",
@@ -518,15 +566,87 @@ def _check_consistency(scene: Scene) -> None:
     if not t.end > t.start:
         msg = f"time.end must be > time.start = {t.start!r}, got {t.end!r}"
         raise SceneError(msg)
+    if scene.is_box:
+        _check_box(scene)
+    else:
+        here = flat(scene)
+        changed = [k for k in here if k.startswith("box.") and here[k] != _defaults()[k]]
+        if changed:
+            msg = f"{changed[0]} = {here[changed[0]]!r} applies to equation.kind = 'shearing-box'"
+            raise SceneError(msg)
+        if ini.kind == "layer":
+            msg = "initial.kind = 'layer' (a 1D hydrodynamic state) needs a shearing-box scene"
+            raise SceneError(msg)
     if ini.kind == "plane_wave" and not abs(ini.mode) < dom.points[-1] / 2:
         msg = f"initial.mode = {ini.mode} must be below half of domain.points[-1]"
         raise SceneError(msg)
-    if ini.kind == "file":
+    if ini.kind in ("file", "layer"):
         if not ini.path:
-            msg = "initial.path is required for initial.kind = 'file'"
+            msg = f"initial.path is required for initial.kind = {ini.kind!r}"
             raise SceneError(msg)
         if not initial_path(scene).is_file():
             msg = f"initial.path: file {str(initial_path(scene))!r} does not exist"
+            raise SceneError(msg)
+
+
+@functools.cache
+def _defaults() -> dict[str, Any]:
+    """The default value of every dotted key."""
+    return flat(Scene())
+
+
+def remap_period(scene: Scene) -> float:
+    """τ between the times the shearing box's laboratory and sheared grids coincide: the box is
+    sheared by one length L_x in t = L_x/(εL_y), i.e. τ = ε²t = ε L_ξ/L_ζ (any length unit)."""
+    length = scene.domain.length
+    return scene.model.eps * length[0] / length[1]
+
+
+def _check_box(scene: Scene) -> None:
+    """The rules of a shearing-box scene: granular, an even grid, frames on whole remaps."""
+    m, dom, t = scene.model, scene.domain, scene.time
+    if m.kind != "granular":
+        msg = (
+            "equation.kind = 'shearing-box' simulates the granular hydrodynamics: it needs "
+            f"model.kind = 'granular', got {m.kind!r}"
+        )
+        raise SceneError(msg)
+    here = flat(scene)
+    for key in TDGL_ONLY:
+        if here[key] != _defaults()[key]:
+            msg = (
+                f"{key} = {here[key]!r} applies to the TDGL; equation.kind = 'shearing-box' "
+                "does not use it (leave it out)"
+            )
+            raise SceneError(msg)
+    for axis, (n, least) in enumerate(zip(dom.points, (2, 8), strict=True)):
+        if n % 2 or n < least:
+            msg = f"domain.points[{axis}] = {n} must be even and >= {least} for the shearing box"
+            raise SceneError(msg)
+    if dom.unit == "critical_wavelength":
+        count = dom.length[1]
+        if abs(count - round(count)) > 1e-9 * count or round(count) < 1:
+            msg = (
+                f"domain.length[1] = {count!r} must be a whole number of critical wavelengths "
+                "for the shearing box (the carrier must be periodic across the flow)"
+            )
+            raise SceneError(msg)
+        per = dom.points[1] / round(count)
+        if per < MIN_BOX_POINTS_PER_WAVELENGTH:
+            msg = (
+                f"domain.points[1] = {dom.points[1]} gives {per:.3g} points per critical "
+                f"wavelength; the shearing box needs at least {MIN_BOX_POINTS_PER_WAVELENGTH}"
+            )
+            raise SceneError(msg)
+    period = remap_period(scene)
+    for key, span in (("time.interval", t.interval), ("time.end - time.start", t.end - t.start)):
+        ratio = span / period
+        if abs(ratio - round(ratio)) > 1e-9 * max(ratio, 1.0) or round(ratio) < 1:
+            msg = (
+                f"{key} = {span!r} must be a whole multiple of the remap period "
+                f"ε L_ξ/L_ζ = {period:.6g} (the box's frames are written where its laboratory "
+                f"and sheared grids coincide): e.g. {max(1, round(ratio)) * period:.6g}"
+            )
             raise SceneError(msg)
 
 
@@ -542,6 +662,11 @@ def parameter_point(scene: Scene, swept: dict[str, str] | None = None) -> str:
         return swept.get(f"model.{key}", f"{number:.4g}")
 
     kind = f"{scene.equation.kind} {scene.equation.order} TDGL"
+    if scene.is_box:
+        kind = "shearing-box DNS of eq:hy1–eq:hy4"
+        return (
+            f"granular shear flow {granular_point(m.e, m.nu0, m.eps)} ({m.closure.label}): {kind}"
+        )
     if m.kind == "granular":
         point = granular_point(show("e", m.e), show("nu0", m.nu0), show("eps", m.eps))
         closure = m.closure.label
@@ -597,8 +722,19 @@ def initial_path(scene: Scene) -> Path:
 def quick(scene: Scene) -> Scene:
     """The scene in quick mode: at most :data:`QUICK_POINTS` points per axis (lengths scaled
     with them, so the grid spacing and its checks are unchanged) and
-    :data:`QUICK_INTERVALS` output intervals. A file initial condition keeps its grid."""
-    if scene.initial.kind == "file":
+    :data:`QUICK_INTERVALS` output intervals. A file initial condition keeps its grid. The
+    shearing box keeps its lengths (its remap period and carrier) and halves its points, to
+    no fewer than 16 along x and :data:`MIN_BOX_POINTS_PER_WAVELENGTH` per wavelength along y."""
+    if scene.is_box:
+        dom = scene.domain
+        per = (
+            MIN_BOX_POINTS_PER_WAVELENGTH * round(dom.length[1])
+            if dom.unit == "critical_wavelength"
+            else dom.points[1]
+        )
+        nx, ny = dom.points
+        points, length = (min(nx, max(16, nx // 2)), min(ny, max(per, ny // 2))), dom.length
+    elif scene.initial.kind == "file":
         points, length = scene.domain.points, scene.domain.length
     else:
         points = tuple(min(n, QUICK_POINTS) for n in scene.domain.points)

@@ -20,7 +20,7 @@ from tdgl.app.runfile import RunFile
 from tdgl.app.scene import default_scene, load_scene, quick
 from tests.support import ROOT
 
-EXAMPLES = sorted((ROOT / "examples").glob("*.toml"))
+EXAMPLES = [p for p in sorted((ROOT / "examples").glob("*.toml")) if not load_scene(p).is_box]
 SCENES = [("builtin-default", None), *((p.stem, p) for p in EXAMPLES)]
 
 
