@@ -79,6 +79,11 @@ class BoxProblem:
     notes: list[str] = field(default_factory=list)
 
     @property
+    def state(self) -> pde.ScalarField:
+        """The initial envelope Ā as a field over (ξ, ζ) (as :attr:`Problem.state`)."""
+        return pde.ScalarField(self.grid, self.amplitude, label="A", dtype=complex)
+
+    @property
     def t_start(self) -> float:
         return self.scene.time.start
 
@@ -101,7 +106,9 @@ class BoxProblem:
 
 @dataclass
 class BoxResult:
-    """What a shearing-box run did (the fields of :class:`~tdgl.app.run.RunResult`)."""
+    """What a shearing-box run did: the fields of :class:`~tdgl.app.run.RunResult` (``blow_up``
+    is always None: the hydrodynamics does not blow up, it stops), and the rejected steps and
+    the steps that needed the dense column of a layer."""
 
     problem: BoxProblem
     path: Path
@@ -114,6 +121,7 @@ class BoxResult:
     stepping: float = 0.0
     plotting: float = 0.0
     steps: int = 0
+    blow_up: None = None
     rejected: int = 0
     dense: int = 0
     resumed_at: float | None = None
@@ -423,11 +431,14 @@ def summary(result: BoxResult) -> str:
         if result.resumed_at is not None
         else f"from τ = {p.t_start:.6g}"
     )
-    lines.append(
-        f"computed: {start}, {result.steps} steps ({result.rejected} rejected; rtol "
+    computed = (
+        "nothing (the stored run had already finished)"
+        if result.steps == 0 and result.resumed_at is not None
+        else f"{start}, {result.steps} steps ({result.rejected} rejected; rtol "
         f"{scene.solver.tolerance:g}), frames every Δτ = {scene.time.interval:g} (whole "
         "remaps: the laboratory grid is the sheared one)"
     )
+    lines.append(f"computed: {computed}")
     lines.append(f"status: {result.status}: {result.stop}")
     storage = RunFile(result.path)
     times, _, _ = storage.history()
