@@ -225,6 +225,7 @@ CASES = [
             ("cubic_quintic_2d", GENERIC_RUN, ("generic model", "σ = 1")),
             ("from_file_1d", GENERIC_RUN, ("generic model",)),
             ("plane_wave_1d", RUN, ("generic model",)),
+            ("shearing_box", RUN, (*GRANULAR[:3], "shearing-box DNS")),
         )
     ),
     Case(
