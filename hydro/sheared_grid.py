@@ -13,6 +13,10 @@ lattice again: k_y(t) = 2π(n_y − n_x)/L_y, so the remap relabels each mode (n
 (n_x, n_y − n_x) and resets S to 0; nothing is interpolated. De-aliasing (the 2/3 rule) is
 applied to the *physical* wavevector (|k_x| and |k_y(t)|), so that modes sheared out of the
 band are zero before they could wrap around at a remap, and the ones sheared in start at zero.
+The k_x = 0 row is not sheared and never wraps around: it keeps every k_y, so that the
+x-average is exactly the 1D layering discretisation (:mod:`hydro.dns`, validated through the
+dense layer). Masked at 2/3 as well, a dense layer at 8–16 points per wavelength spiked
+towards ν = 1, θ → 0 until the step collapsed (docs/hydro.md, "The 2D question").
 
 Layout: real fields on (N_x, N_y) points, "ij" indexing; spectra ``numpy.fft.rfftn`` over
 axes (y, x), i.e. the real transform along x: shape (N_x//2 + 1, N_y), k_x ≥ 0 rows. Even N:
@@ -85,14 +89,15 @@ class ShearedGrid:
         return dx, dy
 
     def mask(self, strain: float) -> np.ndarray:
-        """The modes kept: |k_x|, |k_y(t)| within ``dealias`` of the largest (all if None)."""
+        """The modes kept: |k_x|, |k_y(t)| within ``dealias`` of the largest (all if None),
+        and the whole k_x = 0 row (module docstring)."""
         shape = (self.points[0] // 2 + 1, self.points[1])
         if self.dealias is None:
             return np.ones(shape, dtype=bool)
         nx, ny = self.points
         physical_y = self.index_y - strain * self.index_x * self.lengths[1] / self.lengths[0]
         keep_x = self.index_x <= self.dealias * (nx // 2)
-        keep_y = np.abs(physical_y) <= self.dealias * (ny // 2)
+        keep_y = (np.abs(physical_y) <= self.dealias * (ny // 2)) | (self.index_x == 0)
         return np.broadcast_to(keep_x & keep_y, shape)
 
     @property

@@ -58,7 +58,7 @@ def _x_independent(dns: LayeringDNS, z: np.ndarray, nx: int, box: ShearingBoxDNS
 def test_x_independent_data_is_the_layering_dns_through_the_dense_layer():
     n = 24
     dns = LayeringDNS(FLOW, points=n)
-    box = ShearingBoxDNS(FLOW, (L, L), (2, n), dealias=None)
+    box = ShearingBoxDNS(FLOW, (L, L), (2, n))  # the k_x = 0 row is not de-aliased
     lc = dns.landau()
     big = slow_manifold(dns, lc, 5.0)  # the right-hand sides, equal to round-off
     c = np.broadcast_to(big.reshape(4, n)[:, None, :], (4, 2, n))
