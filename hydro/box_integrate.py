@@ -270,18 +270,14 @@ def run(
 
 class _MeanColumn:
     """W on the k_x = 0 row: the exact Jacobian of the x-averaged state (the layering
-    geometry's, :meth:`LayeringDNS.jacobian`, dense in y) followed by that row's 2/3 mask —
-    the Jacobian of the de-aliased system the box integrates — so that a layer's own
-    stiffness (sound and diffusion where ν and θ differ by O(1) from ν0, θ0) is implicit
-    too; the other rows keep the uniform-state blocks."""
+    geometry's, :meth:`LayeringDNS.jacobian`, dense in y; the row keeps every k_y, so this
+    is the Jacobian of the system the box integrates, :mod:`hydro.sheared_grid`), so that a
+    layer's own stiffness (sound and diffusion where ν and θ differ by O(1) from ν0, θ0) is
+    implicit too; the other rows keep the uniform-state blocks."""
 
     def __init__(self, box: ShearingBoxDNS, mean: np.ndarray, gamma_h: float) -> None:
         self.box = box
-        ny = box.grid_.points[1]
-        keep = box.grid_.mask(0.0)[0]  # the k_x = 0 row's kept k_y (no strain dependence)
-        projector = np.fft.ifft(keep[:, None] * np.fft.fft(np.eye(ny), axis=0), axis=0).real
-        jacobian = box.column.jacobian(mean).reshape(4, ny, 4 * ny) / box.eps**2
-        self.jacobian = np.einsum("ij,ajb->aib", projector, jacobian).reshape(4 * ny, 4 * ny)
+        self.jacobian = box.column.jacobian(mean) / box.eps**2
         size = self.jacobian.shape[0]
         self.lu = scipy.linalg.lu_factor(np.eye(size) - gamma_h * self.jacobian)
 

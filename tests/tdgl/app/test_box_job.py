@@ -225,8 +225,11 @@ def test_box_keys_and_the_layer_need_a_box_scene():
         scene_from_dict({"initial": {"kind": "layer", "path": "x.npy"}})
 
 
-def test_example_scene_quick_keeps_the_box_and_its_remaps():
-    scene = load_scene(ROOT / "examples" / "shearing_box.toml")
+@pytest.mark.parametrize("name", ["shearing_box", "shearing_box_growth"])
+def test_example_scenes_in_quick_mode_keep_the_box_and_its_remaps(tmp_path, name):
+    scene = load_scene(ROOT / "examples" / f"{name}.toml")
     fast = quick(scene)
     assert fast.domain.length == scene.domain.length and fast.domain.points == (16, 32)
     assert fast.time.end == pytest.approx(2 * scene.time.interval)
+    result = run.run(fast, out=tmp_path, progress=False, plots=False)
+    assert result.status == "complete" and RunFile(result.path).frames == 3
