@@ -48,7 +48,7 @@ from hydro.shearing_box import FIELDS, STATE_BYTES
 from . import resources
 from .problem import initial_state, lengths
 from .progress import run_bar, stopped
-from .run import PLOTS, deferred_sigint
+from .run import PLOTS, computed_line, deferred_sigint, summary_tail
 from .runfile import RunFile
 from .scene import Scene, SceneError, initial_path, parameter_point
 
@@ -426,19 +426,15 @@ def summary(result: BoxResult) -> str:
         f"(Lees–Edwards, sheared Fourier modes, {scene.box.method})",
     ]
     lines += [f"  {note}" for note in p.notes]
-    start = (
-        f"resumed at τ = {result.resumed_at:.6g}"
-        if result.resumed_at is not None
-        else f"from τ = {p.t_start:.6g}"
+    lines.append(
+        computed_line(
+            result,
+            p.t_start,
+            f"{result.steps} steps ({result.rejected} rejected; rtol "
+            f"{scene.solver.tolerance:g}), frames every Δτ = {scene.time.interval:g} (whole "
+            "remaps: the laboratory grid is the sheared one)",
+        )
     )
-    computed = (
-        "nothing (the stored run had already finished)"
-        if result.steps == 0 and result.resumed_at is not None
-        else f"{start}, {result.steps} steps ({result.rejected} rejected; rtol "
-        f"{scene.solver.tolerance:g}), frames every Δτ = {scene.time.interval:g} (whole "
-        "remaps: the laboratory grid is the sheared one)"
-    )
-    lines.append(f"computed: {computed}")
     lines.append(f"status: {result.status}: {result.stop}")
     storage = RunFile(result.path)
     times, _, _ = storage.history()
@@ -471,14 +467,7 @@ def summary(result: BoxResult) -> str:
         lines.append(
             f"at the stop: τ = {b['tau']:.6g}, max|Ā| = {b['max_amplitude']:.4g} ({parts})"
         )
-    lines.append("skipped:" + ("" if result.skipped else " nothing"))
-    lines += [f"  - {item}" for item in result.skipped]
-    lines.append("files:")
-    lines += [f"  {f}" for f in result.files]
-    lines.append(
-        f"wall time: start-up {result.startup:.2f} s, stepping {result.stepping:.2f} s, "
-        f"plots {result.plotting:.2f} s"
-    )
+    lines += summary_tail(result)
     return "\n".join(lines)
 
 

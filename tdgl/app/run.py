@@ -448,20 +448,16 @@ def summary(result: RunResult | BoxResult) -> str:
         f"  grid {shape} on {box} in {axes}; initial {scene.initial.kind}",
     ]
     lines += [f"  {note}" for note in p.notes]
-    start = (
-        f"resumed at τ = {result.resumed_at:.6g}"
-        if result.resumed_at is not None
-        else f"from τ = {p.t_start:.6g}"
+    lines.append(
+        computed_line(
+            result,
+            p.t_start,
+            f"{result.steps} {scene.solver.method.upper()} steps (tolerance "
+            f"{scene.solver.tolerance:g}, embedded error estimate, "
+            f"{result.arithmetic or 'complex'} arithmetic), frames every "
+            f"Δτ = {scene.time.interval:g}",
+        )
     )
-    computed = (
-        "nothing (the stored run had already finished)"
-        if result.steps == 0 and result.resumed_at is not None
-        else f"{start}, {result.steps} {scene.solver.method.upper()} steps (tolerance "
-        f"{scene.solver.tolerance:g}, embedded error estimate, "
-        f"{result.arithmetic or 'complex'} arithmetic), frames every "
-        f"Δτ = {scene.time.interval:g}"
-    )
-    lines.append(f"computed: {computed}")
     lines.append(f"status: {result.status}: {result.stop}")
     if result.breakdown is not None:
         b = result.breakdown
@@ -482,7 +478,26 @@ def summary(result: RunResult | BoxResult) -> str:
         lines.append(
             f"not stopped within the span (stop at max|Ā| = {p.bound[0]:.4g}: {p.bound[1]})"
         )
-    lines.append("skipped:" + ("" if result.skipped else " nothing"))
+    lines += summary_tail(result)
+    return "\n".join(lines)
+
+
+def computed_line(result: RunResult | BoxResult, t_start: float, work: str) -> str:
+    """The summary's "computed:" line: where the run started (or resumed) and ``work``, or
+    that nothing was computed (a resumed run that had already finished)."""
+    if result.steps == 0 and result.resumed_at is not None:
+        return "computed: nothing (the stored run had already finished)"
+    start = (
+        f"resumed at τ = {result.resumed_at:.6g}"
+        if result.resumed_at is not None
+        else f"from τ = {t_start:.6g}"
+    )
+    return f"computed: {start}, {work}"
+
+
+def summary_tail(result: RunResult | BoxResult) -> list[str]:
+    """The summary's last lines: what was skipped, the files, the wall time."""
+    lines = ["skipped:" + ("" if result.skipped else " nothing")]
     lines += [f"  - {item}" for item in result.skipped]
     lines.append("files:")
     lines += [f"  {f}" for f in result.files]
@@ -490,4 +505,4 @@ def summary(result: RunResult | BoxResult) -> str:
         f"wall time: start-up {result.startup:.2f} s, stepping {result.stepping:.2f} s, "
         f"plots {result.plotting:.2f} s"
     )
-    return "\n".join(lines)
+    return lines
