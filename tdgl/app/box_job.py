@@ -48,7 +48,7 @@ from hydro.shearing_box import FIELDS, STATE_BYTES
 from . import resources
 from .problem import initial_state, lengths
 from .progress import run_bar, stopped
-from .run import PLOTS, computed_line, deferred_sigint, summary_tail
+from .run import PLOTS, RunResult, computed_line, deferred_sigint, summary_tail
 from .runfile import RunFile
 from .scene import Scene, SceneError, initial_path, parameter_point
 
@@ -105,26 +105,15 @@ class BoxProblem:
 
 
 @dataclass
-class BoxResult:
-    """What a shearing-box run did: the fields of :class:`~tdgl.app.run.RunResult` (``blow_up``
-    is always None: the hydrodynamics does not blow up, it stops), and the rejected steps and
-    the steps that needed the dense column of a layer."""
+class BoxResult(RunResult):
+    """What a shearing-box run did: a :class:`~tdgl.app.run.RunResult` of a
+    :class:`BoxProblem` (``blow_up`` stays None: the hydrodynamics does not blow up, it stops;
+    ``arithmetic`` stays empty), with the rejected steps and the steps that needed the dense
+    column of a layer."""
 
     problem: BoxProblem
-    path: Path
-    status: str = "running"
-    stop: str = ""
-    breakdown: dict[str, float] | None = None
-    skipped: list[str] = field(default_factory=list)
-    files: list[Path] = field(default_factory=list)
-    startup: float = 0.0
-    stepping: float = 0.0
-    plotting: float = 0.0
-    steps: int = 0
-    blow_up: None = None
     rejected: int = 0
     dense: int = 0
-    resumed_at: float | None = None
 
 
 def build(

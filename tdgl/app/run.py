@@ -30,7 +30,6 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pde
@@ -43,9 +42,6 @@ from .problem import VALIDITY_BOUND, Problem, build, lengths
 from .progress import compile_status, run_bar, stopped
 from .runfile import RunFile, RunFileError
 from .scene import Scene, SceneError, differences, flat, parameter_point, scene_from_dict
-
-if TYPE_CHECKING:
-    from .box_job import BoxResult
 
 FILENAME = "run.h5"
 PLOTS = ("amplitude.png", "area_fraction.png", "history.png")
@@ -127,9 +123,9 @@ def run(
     plots: bool | None = None,
     started: float | None = None,
     max_memory: float | None = None,
-) -> RunResult | BoxResult:
+) -> RunResult:
     """Run a scene (or resume it) and write ``run.h5`` and the plots (a shearing-box scene:
-    :mod:`tdgl.app.box_job`).
+    :mod:`tdgl.app.box_job`, a :class:`~tdgl.app.box_job.BoxResult`).
 
     The output directory is locked for the whole run (:mod:`tdgl.app.lock`): a second
     process on it fails at once and changes nothing.
@@ -165,7 +161,7 @@ def run(
 def _run_in(
     scene: Scene, out: Path, overwrite: bool, resume: bool, progress: bool,
     plots: bool | None, started: float, max_memory: float | None,
-) -> RunResult | BoxResult:  # fmt: skip
+) -> RunResult:  # fmt: skip
     """Checks, build and run with the output directory locked."""
     path = out / FILENAME
     with output_lock(out):
@@ -430,9 +426,9 @@ def _plots(problem: Problem, path: Path) -> list[Path]:
     return files
 
 
-def summary(result: RunResult | BoxResult) -> str:
+def summary(result: RunResult) -> str:
     """The run's report: what was computed, what was skipped and why, where the files are."""
-    if not isinstance(result, RunResult):
+    if result.problem.scene.is_box:
         from .box_job import summary as box_summary
 
         return box_summary(result)
@@ -482,7 +478,7 @@ def summary(result: RunResult | BoxResult) -> str:
     return "\n".join(lines)
 
 
-def computed_line(result: RunResult | BoxResult, t_start: float, work: str) -> str:
+def computed_line(result: RunResult, t_start: float, work: str) -> str:
     """The summary's "computed:" line: where the run started (or resumed) and ``work``, or
     that nothing was computed (a resumed run that had already finished)."""
     if result.steps == 0 and result.resumed_at is not None:
@@ -495,7 +491,7 @@ def computed_line(result: RunResult | BoxResult, t_start: float, work: str) -> s
     return f"computed: {start}, {work}"
 
 
-def summary_tail(result: RunResult | BoxResult) -> list[str]:
+def summary_tail(result: RunResult) -> list[str]:
     """The summary's last lines: what was skipped, the files, the wall time."""
     lines = ["skipped:" + ("" if result.skipped else " nothing")]
     lines += [f"  - {item}" for item in result.skipped]
