@@ -118,8 +118,9 @@ def run(
             manifold near the uniform state it is ≈ |σ|.
         state: start from this flat conservative state instead (amplitude then only scales
             the tolerances).
-        progress: called with the τ the integrator has reached, as it goes (for a progress
-            bar; never with a smaller τ than before).
+        progress: called, as the run goes, with the τ where its latest accepted step began,
+            and last with the τ the run ends at (for a progress bar: increasing, never
+            beyond that end, even where a step overshoots a stopping event).
 
     Returns:
         :class:`DNSRun`.
@@ -159,12 +160,7 @@ def run(
     weights = 1.0 / np.repeat(dns.scales, dns.points)
     atol = rtol * np.sqrt(dns.eps) * amplitude / weights
 
-    reached = [0.0]
-
-    def fun(tau: float, delta: np.ndarray) -> np.ndarray:
-        if progress is not None and tau > reached[0]:
-            reached[0] = tau
-            progress(tau)
+    def fun(_tau: float, delta: np.ndarray) -> np.ndarray:
         return dns.rhs(z0 + delta) / eps2
 
     def jac(_tau: float, delta: np.ndarray) -> np.ndarray:
@@ -182,7 +178,20 @@ def run(
 
     steady.terminal = True
     steady.direction = -1.0
+    accepted = [0.0]
+
+    def passed(tau: float, _delta: np.ndarray) -> float:
+        """Never zero: solve_ivp evaluates it once at every accepted step's end (and, as it
+        never changes sign, nowhere else), so it reports where the step just accepted began."""
+        if tau > accepted[0]:
+            if accepted[0] > 0:
+                progress(accepted[0])
+            accepted[0] = tau
+        return 1.0
+
     events = [steady] if nu_max is None else [hit_nu_max, steady]
+    if progress is not None:
+        events.append(passed)
     t_eval = np.linspace(0.0, tau_end, outputs)
     start = time.perf_counter()
     sol = solve_ivp(
@@ -202,6 +211,8 @@ def run(
     if stopped:  # keep the state where the run stopped
         taus.append(float(sol.t_events[stopped[0]][0]))
         states.append(z0 + sol.y_events[stopped[0]][0])
+    if progress is not None:
+        progress(taus[-1])
     prims = np.array([dns.primitive(z) for z in states])
     amps = np.array([dns.amplitude(z) for z in states])
     rates = [dns.amplitude_rate(z) / a for z, a in zip(states, amps, strict=True)]

@@ -115,3 +115,15 @@ def test_progress_reports_increasing_tau_up_to_the_end():
     )
     assert reached == sorted(reached) and len(set(reached)) == len(reached)
     assert 0 < reached[0] and reached[-1] == pytest.approx(result.tau[-1], rel=1e-9)
+
+
+def test_progress_never_passes_a_stopping_event():
+    """Radau's last step overshoots the τ where max ν crosses nu_max; the progress must not
+    report that overshoot and then fall back to the run's end (hydro-check's bar did)."""
+    reached: list[float] = []
+    result = LayeringDNS(GranularShear(e=0.99, nu0=0.5, eps=0.01), points=16).run(
+        amplitude=0.05, tau_end=3e4, progress=reached.append
+    )
+    assert result.status == "nu_max"
+    assert reached == sorted(reached) and len(set(reached)) == len(reached)
+    assert reached[-1] == result.tau[-1]
