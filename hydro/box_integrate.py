@@ -328,12 +328,13 @@ class _UniformColumn:
 
 
 def _unphysical(box: ShearingBoxDNS, spectra: np.ndarray) -> str | None:
-    """Why the state is not physical (ν ∉ (0, 1), θ ≤ 0), or None."""
+    """Why the state is not physical (ν outside (0, pole of g), θ ≤ 0), or None."""
     c = box.grid_.inverse(spectra) + box.base[:, None, None]
     if not np.all(np.isfinite(c)):
         return "a non-finite state"
-    if np.any(c[0] <= 0.0) or np.any(c[0] >= 1.0):
-        return "ν left (0, 1)"
+    pole = box.flow.closure.pole
+    if np.any(c[0] <= 0.0) or np.any(c[0] >= pole):
+        return f"ν left (0, {pole:.6g}), the pole of g = {box.flow.closure.g_name}"
     if np.any(c[3] <= 0.0):
         return "θ ≤ 0"
     return None

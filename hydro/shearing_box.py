@@ -147,8 +147,12 @@ class ShearingBoxDNS:
             fields.append(value)
         nu = self.nu0 + fields[0]
         theta = self.theta0 + fields[3]
-        if np.any(nu <= 0.0) or np.any(nu >= 1.0) or np.any(theta <= 0.0):
-            msg = "the initial fields make ν ∉ (0, 1) or θ ≤ 0 somewhere"
+        pole = self.flow.closure.pole
+        if np.any(nu <= 0.0) or np.any(nu >= pole) or np.any(theta <= 0.0):
+            msg = (
+                f"the initial fields make ν ∉ (0, {pole:.6g}) (the pole of g = "
+                f"{self.flow.closure.g_name}) or θ ≤ 0 somewhere"
+            )
             raise ValueError(msg)
         c = np.stack([nu, nu * fields[1], nu * fields[2], 0.5 * nu * theta])
         return self.grid_.forward(c - self.base[:, None, None]) * self.grid_.mask(0.0)

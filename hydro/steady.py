@@ -243,13 +243,14 @@ class SteadyLayers(Problem):
 
     # --- admissibility, stability, end --------------------------------------------------------
     def inadmissible(self, u: np.ndarray, p: float) -> str | None:
-        """A state with ν ∉ (0, 1), θ ≤ 0 or non-finite entries."""
+        """A state with ν outside (0, pole of g), θ ≤ 0 or non-finite entries."""
         z, _ = self.split(u)
         if not np.all(np.isfinite(u)):
             return "non-finite state"
         nu, _, _, energy = z.reshape(4, self.points)
-        if np.any(nu <= 0.0) or np.any(nu >= 1.0):
-            return "area fraction outside (0, 1)"
+        pole = self.setting.closure.pole
+        if np.any(nu <= 0.0) or np.any(nu >= pole):
+            return f"area fraction outside (0, {pole:.6g}), the pole of g"
         if np.any(energy <= 0.0):
             return "non-positive temperature"
         return None

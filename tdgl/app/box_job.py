@@ -22,8 +22,8 @@ docs/hydro.md, "The 2D question"), and the TDGL's amplitude is measured on it.
 * It stops, at the first frame beyond it, where a DNS field is ``stop.validity`` off its base
   value (measured on the fields, not reconstructed from Ā: the TDGL's expansion is no longer
   valid there, the DNS goes on when it is 0), where max|Ā| reaches ``stop.max_amplitude``, or
-  where the integrator cannot go on (a step collapsed, or ν left (0, 1)): ``stopped``, with the
-  reason.
+  where the integrator cannot go on (a step collapsed, or ν left (0, pole of g)): ``stopped``,
+  with the reason.
 """
 
 from __future__ import annotations

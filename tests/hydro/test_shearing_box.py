@@ -165,6 +165,18 @@ def test_bad_inputs_name_the_parameter():
         run(box, {}, 1.0, [1.0], method="euler")
 
 
+def test_an_initial_area_fraction_at_the_pole_of_g_is_refused():
+    """Torquato's g diverges at random close packing, ν = 0.82: a field reaching 0.85 is
+    refused there, and accepted under eq:radial, whose pole is at 1."""
+    flow = GranularShear(e=0.99, nu0=0.4, eps=0.01, g="torquato")
+    box = ShearingBoxDNS(flow, (L, L), (8, 16))
+    dense = np.zeros((8, 16))
+    dense[0, 0] = 0.85 - 0.4
+    with pytest.raises(ValueError, match=r"ν ∉ \(0, 0\.82\) \(the pole of g = torquato\)"):
+        run(box, {"nu": dense}, 1.0, [1.0])
+    assert run(ShearingBoxDNS(FLOW, (L, L), (8, 16)), {"nu": dense}, 1e-3, [1e-3]).tau[-1] == 1e-3
+
+
 def test_the_envelope_of_an_x_independent_layer_is_the_layering_dns_amplitude():
     from hydro.box_amplitude import envelope, fields_from_amplitude
 
