@@ -232,6 +232,11 @@ class Closure:
             2.0 * garzo_dufty.chi0_star(nu0, e, self.g_function)
         )
 
+    @property
+    def theta0_rule(self) -> str:
+        """How :meth:`theta0` balances heating against cooling, for a table's label."""
+        return "eq:theta0" if self.transport == "paper" else "eta*/(2 chi0*), Garzo-Dufty"
+
     def theta0_literal(self, nu0: Number, e: Number, eps: Number) -> Number:
         """θ0 for D_χ = 1 − e², e and ε independent (eq:theta0 read literally)."""
         if self.transport == "paper":

@@ -48,7 +48,7 @@ def _coefficients(args: argparse.Namespace) -> int:
     rows: list[tuple[str, str]] = [
         ("e, nu0, eps", f"{args.e:g}, {args.nu0:g}, {args.eps:g}"),
         ("closure", closure.label),
-        ("theta0 (eq:theta0, 1-e^2 = eps^2)", f"{float(flow.theta0):.6g}"),
+        (f"theta0 ({closure.theta0_rule}, 1-e^2 = eps^2)", f"{float(flow.theta0):.6g}"),
     ]
     t = flow.taylor
     for name in ("g0", "p0", "dp0", "xi0", "eta0", "deta0", "kappa0", "lambda0"):

@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from coefficients import Closure, GranularShear
+from coefficients import Closure, GranularShear, garzo_dufty
 from tdgl.app import cli
 from tdgl.app.hydro_diagram import request_from
 from tdgl.app.scene import SceneError, parameter_point, scene_from_dict
@@ -20,9 +20,16 @@ def test_coefficients_names_the_closure_and_uses_it(capsys):
     out = capsys.readouterr().out
     assert "closure                              g = luding, transport = garzo-dufty" in out
     flow = GranularShear(0.99, 0.8, 0.01, g="luding", transport="garzo-dufty")
-    assert f"theta0 (eq:theta0, 1-e^2 = eps^2)    {float(flow.theta0):.6g}" in out
+    # Garzó–Dufty's θ0 balances η* against its own cooling χ0*, not eq:theta0's form
+    gd = garzo_dufty.eta_star(0.8, 0.99, flow.closure.g_function) / (
+        2.0 * garzo_dufty.chi0_star(0.8, 0.99, flow.closure.g_function)
+    )
+    row = "theta0 (eta*/(2 chi0*), Garzo-Dufty, 1-e^2 = eps^2)"
+    assert re.search(rf"{re.escape(row)} +{float(gd):.6g}\n", out)
     assert cli.main(["coefficients", "--method", "analytic"]) == 0
-    assert "g = henderson, transport = paper" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "g = henderson, transport = paper" in out
+    assert "theta0 (eq:theta0, 1-e^2 = eps^2)" in out
 
 
 @pytest.mark.parametrize(
