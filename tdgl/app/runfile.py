@@ -14,6 +14,12 @@ the file is closed after every frame. A process stopped during a write (even ``k
 therefore leaves at worst a row beyond ``data_length``, which every reader ignores (py-pde
 reads ``min(len(times), data_length)`` frames) and the next append overwrites: nothing is
 repaired.
+
+Every open here is without HDF5's file locks (``locking=False``): one writer per folder is
+the output lock's guarantee (:mod:`tdgl.app.lock`), and with HDF5's locks a reader that holds
+``run.h5`` open while the run goes (h5py, ``pde.FileStorage``, a notebook) made the next
+frame's write fail with "unable to lock file" and ended the run. A reader sees the frames
+complete when it opened the file; it reopens it to see later ones.
 """
 
 from __future__ import annotations
@@ -30,6 +36,11 @@ FRAMES = "data_length"
 """The attribute counting the complete frames (py-pde's name)."""
 STEPS = "dt_next"
 """The dataset of the solver's next step size at each frame."""
+
+
+def _open(path: Path, mode: str) -> h5py.File:
+    """``path`` opened in ``mode`` without HDF5's file locks (module docstring)."""
+    return h5py.File(path, mode, locking=False)
 
 
 class RunFileError(ValueError):
@@ -56,7 +67,7 @@ class RunFile:
     ) -> RunFile:
         """A new file (replacing any) for frames like ``state``, with the attributes ``info``
         and, per frame, a row of shape and dtype ``extras[name]`` in dataset ``name``."""
-        with h5py.File(path, "w") as f:
+        with _open(path, "w") as f:
             rows = {"times": ((), float), STEPS: ((), float), "data": (state.data.shape, complex)}
             for name, (shape, dtype) in {**rows, **(extras or {})}.items():
                 f.create_dataset(
@@ -88,7 +99,7 @@ class RunFile:
             msg = f"{str(path)!r} is empty or not an HDF5 file (garbage or truncated); {advice}"
             raise RunFileError(msg)
         try:
-            with h5py.File(path, "r") as f:
+            with _open(path, "r") as f:
                 missing = [k for k in ("times", "data") if k not in f]
                 missing += [k for k in ("scene", "field_attributes") if k not in f.attrs]
                 if missing:
@@ -118,13 +129,13 @@ class RunFile:
     @property
     def frames(self) -> int:
         """int: the number of complete frames"""
-        with h5py.File(self.path, "r") as f:
+        with _open(self.path, "r") as f:
             return _frames(f)
 
     def append(self, data: np.ndarray, t: float, dt_next: float, **extras: np.ndarray) -> None:
         """Write one frame: data row, the extra rows, the next step size, the time, then the
         frame count."""
-        with h5py.File(self.path, "a") as f:
+        with _open(self.path, "a") as f:
             n = _frames(f)
             rows = [("data", data), *extras.items(), (STEPS, dt_next), ("times", t)]
             for name, value in rows:
@@ -137,20 +148,20 @@ class RunFile:
 
     def last(self) -> tuple[float, np.ndarray, float | None]:
         """The time, data and next step size (None in files without it) of the last frame."""
-        with h5py.File(self.path, "r") as f:
+        with _open(self.path, "r") as f:
             n = _frames(f)
             dt_next = float(f[STEPS][n - 1]) if STEPS in f and len(f[STEPS]) >= n else None
             return float(f["times"][n - 1]), np.array(f["data"][n - 1]), dt_next
 
     def row(self, name: str, index: int = -1) -> np.ndarray:
         """Row ``index`` of the per-frame dataset ``name`` (default: the last complete frame)."""
-        with h5py.File(self.path, "r") as f:
+        with _open(self.path, "r") as f:
             n = _frames(f)
             return np.array(f[name][range(n)[index]])
 
     def history(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(times, max|Ā| of every frame, the last frame's data)."""
-        with h5py.File(self.path, "r") as f:
+        with _open(self.path, "r") as f:
             n = _frames(f)
             data = f["data"]
             peaks = np.array([np.abs(data[i]).max() for i in range(n)])
@@ -158,12 +169,12 @@ class RunFile:
 
     def attributes(self) -> dict[str, Any]:
         """Every attribute, decoded."""
-        with h5py.File(self.path, "r") as f:
+        with _open(self.path, "r") as f:
             return {key: json.loads(value) for key, value in f.attrs.items()}
 
     def set_attributes(self, **values: Any) -> None:
         """Set attributes (JSON, as py-pde's storage writes its ``info``)."""
-        with h5py.File(self.path, "a") as f:
+        with _open(self.path, "a") as f:
             for key, value in values.items():
                 f.attrs[key] = json.dumps(value)
 

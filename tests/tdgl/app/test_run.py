@@ -6,6 +6,8 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import signal
+import subprocess
+import sys
 
 import h5py
 import numpy as np
@@ -169,6 +171,38 @@ def test_interrupted_run_leaves_a_readable_file_and_resume_matches(tmp_path, mon
     times2, data2 = read(tmp_path / "part" / run.FILENAME)
     np.testing.assert_array_equal(times2, read(tmp_path / "full" / run.FILENAME)[0])
     np.testing.assert_allclose(data2[-1], expected[-1], rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("mode", ["r", "a"])
+def test_a_reader_holding_the_file_open_does_not_stop_the_run(tmp_path, monkeypatch, mode):
+    """Another process opens run.h5 (read-only, or for appending: HDF5's shared and exclusive
+    locks) after the first frame and holds it: the run writes on and ends as the run alone."""
+    scene = breakdown_scene()
+    alone = run.run(scene, out=tmp_path / "alone", progress=False, plots=False)
+    original, readers = RunFile.append, []
+
+    def append(self, *args, **kwargs):
+        if self.frames == 1 and not readers:
+            hold = f"import h5py, time; f = h5py.File({str(self.path)!r}, {mode!r}); "
+            readers.append(subprocess.Popen(
+                [sys.executable, "-c", hold + "print('open', flush=True); time.sleep(60)"],
+                stdout=subprocess.PIPE, text=True,
+            ))  # fmt: skip
+            assert readers[0].stdout.readline().strip() == "open"
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(RunFile, "append", append)
+    try:
+        watched = run.run(scene, out=tmp_path / "watched", progress=False, plots=False)
+    finally:
+        for reader in readers:
+            reader.kill()
+            reader.wait()
+    assert readers and watched.status == alone.status
+    times, data = read(tmp_path / "watched" / run.FILENAME)
+    expected_times, expected = read(tmp_path / "alone" / run.FILENAME)
+    assert len(times) == len(expected_times) > 2
+    np.testing.assert_array_equal(data, expected)
 
 
 def test_nothing_is_overwritten_unless_asked(tmp_path, capsys):
