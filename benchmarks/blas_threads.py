@@ -29,7 +29,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 SWITCH = "import hydro.blas as b; b.BLAS_THREADS = {threads}; "
-CHECK = SWITCH + "from tdgl.app.cli import main; main({argv!r})"
+CHECK = SWITCH + "from granular_tdgl.cli import main; main({argv!r})"
 RUN = SWITCH + (
     "import time; from coefficients import GranularShear; from hydro import LayeringDNS; "
     "dns = LayeringDNS(GranularShear(e=0.99, nu0=0.4, eps=0.01), points=64); "

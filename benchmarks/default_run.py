@@ -10,17 +10,17 @@ segments, the embedded estimate, the tolerance relative to max|A|.
 
 What is timed
     The run job's stepping exactly as ``granular-tdgl run`` does it, through each code's own
-    ``tdgl.app.run._segment`` (one solver call per output interval, the stop amplitude, the
+    ``granular_tdgl.run._segment`` (one solver call per output interval, the stop amplitude, the
     bound located again with capped steps), with the frame storage replaced by an in-memory
     stand-in: no HDF5, no plots, no progress bar, no start-up (build of the problem). Two
     times per run: to τ_c, the last output time before the validity stop (the state compared),
     and the whole stepping to the stop (what the run's "stepping" reports, minus I/O).
 
 The scene
-    :func:`tdgl.app.scene.default_scene` with ``solver.tolerance`` swept. ``solver.hybrid_tol``
-    is fixed at its default-tolerance value 1e-7 for every tolerance: by default it is
-    0.1·tolerance, and it moves the start t_safe (0.55 at 1e-3, 0.80 at 1e-6, 1.08 at 1e-12),
-    so a tolerance sweep would otherwise compare different problems. Both codes build the same
+    :func:`granular_tdgl.scene.default_scene` with ``solver.tolerance`` swept.
+    ``solver.hybrid_tol`` is fixed at its default-tolerance value 1e-7 for every tolerance: by
+    default it is 0.1·tolerance, and it moves the start t_safe (0.55 at 1e-3, 0.80 at 1e-6,
+    1.08 at 1e-12), so a tolerance sweep would otherwise compare different problems. Both codes build the same
     problem from it (coefficients, grid, initial noise, t_safe and the ξ-term drop time are
     checked equal, and the spectral symbols and nonlinearity are the same code).
 
@@ -94,7 +94,7 @@ class NullStorage:
 
 def worker_scene(tolerance: float) -> Any:
     """The default scene at ``tolerance`` with ``hybrid_tol`` fixed (module docstring)."""
-    from tdgl.app.scene import default_scene
+    from granular_tdgl.scene import default_scene
 
     scene = default_scene()
     solver = dataclasses.replace(scene.solver, tolerance=tolerance, hybrid_tol=HYBRID_TOL)
@@ -120,14 +120,14 @@ def record_solvers() -> list[Any]:
 def step_run(tolerance: float, index: int, made: list[Any]) -> tuple[dict[str, Any], np.ndarray]:
     """The run job's segment loop on the default scene, timed; the state at output ``index``.
 
-    Follows ``_run_locked`` of the tree's own ``tdgl.app.run``: ``_segment`` from each output
+    Follows ``_run_locked`` of the tree's own ``granular_tdgl.run``: ``_segment`` from each output
     time to the next until the run stops; the old ``_segment`` has no ``dt`` argument (it
     restarted every segment from ``time.dt``), the new one carries the step it returns.
     """
     import inspect
 
-    from tdgl.app import run as run_module
-    from tdgl.app.problem import build
+    from granular_tdgl import run as run_module
+    from granular_tdgl.problem import build
 
     problem = build(worker_scene(tolerance))
     times = problem.output_times()
@@ -174,7 +174,7 @@ def step_run(tolerance: float, index: int, made: list[Any]) -> tuple[dict[str, A
 def describe_problem() -> dict[str, Any]:
     """What the tree builds from the default scene (for the check that both build the same)."""
     import tdgl
-    from tdgl.app.problem import build
+    from granular_tdgl.problem import build
 
     problem = build(worker_scene(1e-6))
     eq, grid = problem.eq, problem.state.grid
@@ -282,7 +282,7 @@ def comparison_index() -> tuple[int, float]:
     The stop (the validity bound) is at τ ≈ 7.10e4 at every tolerance measured, so τ_c
     = t_safe + 35·2000 = 70000.8 is an output time that every run reaches.
     """
-    from tdgl.app.problem import build
+    from granular_tdgl.problem import build
 
     problem = build(worker_scene(1e-6))
     index = 35
@@ -291,7 +291,7 @@ def comparison_index() -> tuple[int, float]:
 
 def reference(index: int, log: Callable[[str], None]) -> dict[str, Any]:
     """The reference state at τ_c and its independent check (DOP853 on a numpy right-hand side)."""
-    from tdgl.app.problem import build
+    from granular_tdgl.problem import build
     from tdgl.core.solver import solve
 
     problem = build(worker_scene(REFERENCE_TOL))
@@ -513,13 +513,14 @@ def markdown(
         f"`{checks['old_tdgl']}`), new = this tree "
         f"(`{checks['new_tdgl']}`), each in its own warm worker process, asked in turn; "
         f"median of {header['repeats']} repeat(s) after a discarded warm-up run each.",
-        "- **Scene**: the built-in default (`tdgl.app.scene.default_scene`: granular e = 0.99, "
+        "- **Scene**: the built-in default (`granular_tdgl.scene.default_scene`: "
+        "granular e = 0.99, "
         "ν0 = 0.4, ε = 0.01, hybrid cubic–quintic, 64 × 128 on 10 × 20 critical wavelengths, "
         "noise 1e-3, Δτ = 2000, validity stop 0.1) with `solver.tolerance` swept and "
         f"`solver.hybrid_tol` = {HYBRID_TOL:g} fixed (its default 0.1·tolerance moves t_safe "
         "with the tolerance). Both trees build the same problem: "
         f"{checks['same_problem']}.",
-        "- **Timed**: each tree's own `tdgl.app.run._segment` loop as the run job does it, "
+        "- **Timed**: each tree's own `granular_tdgl.run._segment` loop as the run job does it, "
         "frames kept in memory (no HDF5, plots, progress bar or start-up). *to τ_c*: the "
         f"segments from t_safe = {ref['t_start']:.6g} to τ_c = {ref['t_c']:.7g}, the last "
         "output time before the validity stop; *total*: the whole stepping, with the stop "

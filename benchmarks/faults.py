@@ -2,7 +2,7 @@
 
 Run: ``python -m benchmarks.faults [--out DIR]`` writes the table of cases and outcomes
 (``docs/faults_generated.md`` by default); ``tests/test_faults.py`` runs the same cases as
-tests. Each case drives the real command line in a subprocess (``python -m tdgl.app.cli``)
+tests. Each case drives the real command line in a subprocess (``python -m granular_tdgl.cli``)
 where the command line is the entry point, or the library where the library is, and judges:
 the exit code, no "Traceback" on stderr, that the message names the key, parameter or file,
 and that nothing on disk was changed or lost (checksums before and after).
@@ -98,7 +98,7 @@ def cli(*args: str, cwd: Path, timeout: float = 180.0) -> subprocess.CompletedPr
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
     env.pop("GRANULAR_TDGL_DEBUG", None)
     return subprocess.run(
-        [sys.executable, "-m", "tdgl.app.cli", *args],
+        [sys.executable, "-m", "granular_tdgl.cli", *args],
         cwd=cwd,
         capture_output=True,
         text=True,
@@ -127,7 +127,7 @@ def scene(tmp: Path, text: str = SMALL, name: str = "scene.toml") -> Path:
 def start_run(path: Path, out: Path, tmp: Path) -> subprocess.Popen:
     """Start ``granular-tdgl run`` in the background; return once its run file exists."""
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
-    args = [sys.executable, "-m", "tdgl.app.cli", "run", str(path), "--out", str(out),
+    args = [sys.executable, "-m", "granular_tdgl.cli", "run", str(path), "--out", str(out),
             "--no-progress", "--no-plots"]  # fmt: skip
     proc = subprocess.Popen(
         args, cwd=tmp, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
@@ -364,7 +364,7 @@ def second_writer_refused(tmp: Path) -> Outcome:
 # --- unclear messages and tracebacks -----------------------------------------------------------
 def output_directory_faults(tmp: Path) -> Outcome:
     """--out is a file, or lies under a file: one line naming the directory, in the words of
-    one owner (tdgl.app.lock.prepare_directory) for every command that writes into --out."""
+    one owner (granular_tdgl.lock.prepare_directory) for every command that writes into --out."""
     (tmp / "afile").write_text("x")
     path = scene(tmp)
     sweep_file = tmp / "one.toml"
@@ -506,7 +506,7 @@ def sizes(tmp: Path) -> Outcome:
 def hydro_and_sweep_sizes(tmp: Path) -> Outcome:
     """hydro-check grids and sweep axes far too large: refused from the counts in seconds,
     naming the option or key, the estimate and the limit, with no output folder left."""
-    from coefficients.validation import memory_limit
+    from foundation.memory import memory_limit
     from hydro.integrate import run_memory
 
     sweep = 'name = "big"\n{}[scene]\nname = "x"\n[axes]\n"model.nu0" = {{ start = 0.34, ' \

@@ -34,11 +34,11 @@ import numpy as np  # noqa: E402
 from benchmarks.report import machine, output_dir  # noqa: E402
 from coefficients import GranularShear  # noqa: E402
 from continuation import Continuation  # noqa: E402
+from granular_tdgl.hydro_diagram import Request, compute  # noqa: E402
+from granular_tdgl.hydro_diagram_plot import plot_diagram  # noqa: E402
 from hydro import LayeringDNS  # noqa: E402
 from hydro.branches import LayerBranch  # noqa: E402
 from hydro.steady import Setting, SteadyLayers, summarize  # noqa: E402
-from tdgl.app.hydro_diagram import Request, compute  # noqa: E402
-from tdgl.app.hydro_diagram_plot import plot_diagram  # noqa: E402
 
 E, EPS = 0.99, 0.01
 TABLE_NU0 = (0.36, 0.4, 0.5, 0.6)

@@ -2,7 +2,7 @@
 
 For a 1D (layering) and a 2D (hybrid) sweep of seeds, this measures:
 
-* ``alone``: the points run one after the other with :func:`tdgl.app.run.run` in this
+* ``alone``: the points run one after the other with :func:`granular_tdgl.run.run` in this
   process, kernels already compiled (the run time alone);
 * ``start``: starting and closing an empty ``LocalCluster`` of that many workers;
 * for 1 and 2 workers: the sweep's wall time from the call to the table (cluster start-up
@@ -28,10 +28,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from tdgl.app import run as runner
-from tdgl.app.scene import scene_from_dict
-from tdgl.app.sweep import sweep
-from tdgl.app.sweep_schema import sweep_from_dict
+from granular_tdgl import run as runner
+from granular_tdgl.scene import scene_from_dict
+from granular_tdgl.sweep import sweep
+from granular_tdgl.sweep_schema import sweep_from_dict
 
 SCENES = {
     "1D": {

@@ -31,10 +31,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from coefficients.domain import GRANULAR_DOMAIN, NU_MAX, NU_MIN
+from foundation.checks import Interval, check_interval
+from foundation.jets import Jet
+
 from . import garzo_dufty, transport
-from .jets import Jet
 from .radial import POLES, RADIAL_DISTRIBUTIONS, VALIDITY, RadialDistribution
-from .validation import GRANULAR_DOMAIN, NU_MAX, NU_MIN, Interval, check_interval
 
 if TYPE_CHECKING:
     from .base_state import BaseState
@@ -123,7 +125,7 @@ class Closure:
 
     def interval(self, name: str) -> Interval:
         """The domain of a granular parameter (``"e"``, ``"nu0"``, ``"eps"``) under this
-        closure: :data:`~coefficients.validation.GRANULAR_DOMAIN`, with ν0 below the top of
+        closure: :data:`~coefficients.domain.GRANULAR_DOMAIN`, with ν0 below the top of
         g's range."""
         if name == "nu0":
             return Interval(NU_MIN, self.nu_max, closed_low=True)

@@ -13,6 +13,9 @@ from typing import Literal
 
 import numpy as np
 
+from coefficients.domain import check_parameter, check_wavenumber
+from foundation.checks import check_range
+
 from . import amplitude, layering
 from .base_state import BaseState
 from .closure import Closure
@@ -22,7 +25,6 @@ from .nonlayering import kelvin_mode_analytic, kelvin_mode_integrated
 from .radial import RadialDistribution
 from .taylor import TaylorCoefficients
 from .tdgl_coefficients import TDGLCoefficients
-from .validation import check_parameter, check_range, check_wavenumber
 
 Method = Literal["analytic", "numeric"]
 TDGLMethod = Literal["analytic", "numeric", "integrated"]
@@ -175,7 +177,7 @@ class GranularShear:
 
         Args:
             q: scaled wave number (k_y0 = εq), 1e-6 ≤ q < π/ε
-                (:func:`~coefficients.validation.check_wavenumber`); broadcasts with the
+                (:func:`~coefficients.domain.check_wavenumber`); broadcasts with the
                 parameters.
             method: "numeric" (largest real LAPACK eigenvalue of 𝓛0(0, εq), eq:eigen_pb),
                 "analytic" (r2 q² + r4 q⁴, eq:dispersion) or "reduced" (σ2^(1)(q) of

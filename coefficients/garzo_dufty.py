@@ -43,7 +43,7 @@ per unit of D_χ = 1 − e² (ε² in the paper's hydrodynamic limit). At e = 1 
 equal Table 1's exactly; χ0*, χ1* are twice eq:chi's (docs/errata.md, "eq:chi").
 
 Every function is written with ``+ − × ÷ **`` so that it evaluates on arrays (real or
-complex) and on :class:`~coefficients.jets.Jet` series; the μ-type coefficient contains
+complex) and on :class:`~foundation.jets.Jet` series; the μ-type coefficient contains
 dg/dν, so :func:`lambda_star` takes a jet and returns one one order shorter (like
 :func:`coefficients.transport.lambda_star`).
 """
@@ -52,7 +52,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .jets import Jet
+from foundation.jets import Jet
+
 from .radial import RadialDistribution, Value
 
 SQRT_2PI = np.sqrt(2.0 * np.pi)

@@ -24,7 +24,7 @@ Method
    with every product-rule term, including dη*/dν ∇ν, dξ*/dν ∇ν, dp*/dν ∇ν, dκ*/dν ∇ν,
    dλ*/dν ∇ν and the ∇θ^{1/2}, ∇θ^{3/2} terms. The ν-derivatives of the transport functions
    p*, ξ*, η*, κ*, λ* are exact: they are the first Taylor coefficients of the functions
-   of :mod:`coefficients.transport` evaluated on a :class:`~coefficients.jets.Jet`
+   of :mod:`coefficients.transport` evaluated on a :class:`~foundation.jets.Jet`
    (λ* itself contains d(ν²g)/dν, so it is evaluated on an order-2 jet).
 
 2. :func:`jacobian_blocks` differentiates F numerically with respect to its 24 arguments
@@ -79,8 +79,9 @@ from typing import Literal
 
 import numpy as np
 
+from foundation.jets import Jet
+
 from .closure import DEFAULT, Closure
-from .jets import Jet
 
 __all__ = [
     "DISSIPATIONS",
@@ -222,7 +223,7 @@ def transport_with_derivatives(
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Values and exact first ν-derivatives of the closure's functions.
 
-    The derivatives are the first Taylor coefficients of Jets (:mod:`coefficients.jets`); no
+    The derivatives are the first Taylor coefficients of Jets (:mod:`foundation.jets`); no
     finite differences are involved.
 
     Args:

@@ -2,7 +2,7 @@
 
 Every g here is written with ``+ − × ÷ **`` and :func:`numpy.exp` only, so that it evaluates
 on numpy arrays (real or complex, for the complex-step Jacobian of :mod:`hydro`) and on
-:class:`~coefficients.jets.Jet` Taylor series (Appendix ap:Taylor's coefficients, exactly).
+:class:`~foundation.jets.Jet` Taylor series (Appendix ap:Taylor's coefficients, exactly).
 A g that is pieced (:func:`g_torquato`) selects its branch by the (real part of the) value of
 ν, coefficient by coefficient, so a jet at ν0 is the Taylor series of the branch ν0 lies on
 (the lower one at the joint).
@@ -22,8 +22,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .jets import Jet
-from .validation import NU_MAX
+from coefficients.domain import NU_MAX
+from foundation.jets import Jet
 
 Value = np.ndarray | float | complex | Jet
 RadialDistribution = Callable[[Value], Value]

@@ -8,7 +8,7 @@ The definitions eq:Tg–eq:Tdkappa expand, in powers of the density perturbation
 
 where ν⁻¹ is the full 1/ν (the momentum and energy equations are divided by ν). The printed
 closed forms (eq:Tg1234, eq:p'_0, …) confirm this reading; they are tested against the values
-computed here. The expansions are evaluated on :class:`~coefficients.jets.Jet` series of the
+computed here. The expansions are evaluated on :class:`~foundation.jets.Jet` series of the
 functions of a :class:`~coefficients.closure.Closure` (Table 1's or Garzó & Dufty's, with any
 g(ν) written with arithmetic operators), and every coefficient is exact to round-off.
 """
@@ -19,8 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from foundation.jets import Jet
+
 from .closure import Closure
-from .jets import Jet
 
 #: Truncation order of the jets: p'_3 needs the fourth derivative of p*, i.e. g up to g_4.
 JET_ORDER = 5

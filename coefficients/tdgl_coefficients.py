@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .validation import complex_scalar, real_scalar
+from foundation.checks import complex_scalar, real_scalar
 
 
 def _zero(tau: np.ndarray | float) -> np.ndarray | float:

@@ -1,7 +1,7 @@
 """Transport functions of Table tab:subfunctions (the paper's closure, ``transport="paper"``).
 
 Every function here is written once with ``+ - * / **`` only, so that it evaluates equally on
-numpy arrays and on :class:`~coefficients.jets.Jet` Taylor series (which is how Appendix
+numpy arrays and on :class:`~foundation.jets.Jet` Taylor series (which is how Appendix
 ap:Taylor's coefficients are obtained exactly). The restitution coefficient ``e`` may be an
 array broadcasting against ν. The contact values g(ν) live in :mod:`coefficients.radial`
 (re-exported here).
@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .jets import Jet
+from foundation.jets import Jet
+
 from .radial import RADIAL_DISTRIBUTIONS, RadialDistribution, g_henderson, g_scaled_particle
 
 __all__ = [

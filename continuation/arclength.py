@@ -38,7 +38,7 @@ from dataclasses import replace
 import numpy as np
 import scipy.linalg
 
-from coefficients.validation import integer_at_least, real_scalar
+from foundation.checks import integer_at_least, real_scalar
 
 from .branch import Branch, Point, Statistics
 from .problem import Problem

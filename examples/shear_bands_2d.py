@@ -8,7 +8,7 @@ Coefficients: ``GranularShear(0.99, 0.4, 0.01).tdgl("analytic")``
 (Table tab:TDGL_constants, q_x = q_c),
 equation ``tdgl.HybridTDGL.from_coefficients``, axes (ξ, ζ), periodic, each side 4 critical
 envelope lengths 2π/k_max (k_max = √(σ_c/d̄)). Initial state: seeded complex noise of rms
-1e-3, Gaussian-filtered over 1/(2k_max) along both axes (``tdgl.app.problem.noise``), so it
+1e-3, Gaussian-filtered over 1/(2k_max) along both axes (``granular_tdgl.problem.noise``), so it
 has structure along ξ on the scale of the envelope, as a real disturbance would.
 
 Why the run starts at τ = t_safe, not at 0. For τ ≲ 0.38 the denominator of eqs. all_d1,
@@ -52,9 +52,9 @@ import pde
 
 import tdgl
 from coefficients import GranularShear
+from granular_tdgl.problem import noise
+from granular_tdgl.reconstruct import Carrier, area_fraction
 from tdgl.analysis import figures
-from tdgl.app.problem import noise
-from tdgl.app.reconstruct import Carrier, area_fraction
 
 E, NU0, EPS = 0.99, 0.4, 0.01
 NOISE = 1e-3
@@ -72,7 +72,7 @@ def reconstruct(
 ) -> np.ndarray:
     """ν − ν0 = 2ε^{1/2} Re(A ν_qc e^{i q_c ζ}) on a ζ grid ``refine`` times finer.
 
-    The library's :func:`tdgl.app.reconstruct.area_fraction` with ν0 = 0 and only ν_qc known.
+    The library's :func:`granular_tdgl.reconstruct.area_fraction` with ν0 = 0 and only ν_qc known.
     """
     carrier = Carrier(EPS, q_c, 0.0, (nu_q, math.nan, math.nan, math.nan))
     return area_fraction(a, (1.0, zeta_length), carrier, (1, refine)).nu

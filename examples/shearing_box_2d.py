@@ -33,12 +33,12 @@ import pde
 
 import tdgl
 from coefficients import GranularShear
+from granular_tdgl.problem import noise
 from hydro import ShearingBoxDNS, tdgl_coefficients
 from hydro.blas import one_blas_thread
 from hydro.box_amplitude import envelope, fields_from_amplitude, structure
 from hydro.box_integrate import run
 from tdgl.analysis import figures
-from tdgl.app.problem import noise
 
 E, NU0, EPS = 0.99, 0.4, 0.01
 NOISE = 1e-2

@@ -20,8 +20,8 @@ import pandas as pd
 from scipy.integrate import quad
 
 from coefficients import GranularShear
+from granular_tdgl.scene import load_scene
 from tdgl.analysis import figures
-from tdgl.app.scene import load_scene
 
 SCENE = Path(__file__).with_name("granular_layering_1d.toml")
 

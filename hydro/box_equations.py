@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from coefficients.closure import Closure
-from coefficients.jets import Jet
+from foundation.jets import Jet
 
 from .equations import primitive, transport
 

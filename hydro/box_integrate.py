@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from coefficients.validation import real_scalar
+from foundation.checks import real_scalar
 
 from .rosenbrock import TABLEAUS, step
 from .shearing_box import FIELDS, ShearingBoxDNS

@@ -19,13 +19,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from coefficients import GranularShear
+from coefficients.domain import check_wavenumber
 from coefficients.hydrodynamics import DISSIPATIONS, base_temperature, dissipation_prefactor
-from coefficients.validation import (
-    check_memory,
-    check_wavenumber,
-    integer_at_least,
-    memory_limit,
-)
+from foundation.checks import integer_at_least
+from foundation.memory import check_memory, memory_limit
 
 from .equations import FluxForm
 from .grid import PeriodicGrid
@@ -47,7 +44,7 @@ def dense_memory(points: int, bytes_per_entry: float) -> float:
 
     The memory estimate of every dense operation of the 1D hydrodynamics (the Jacobian here,
     :data:`hydro.integrate.RUN_BYTES` for a Radau run), for
-    :func:`coefficients.validation.check_memory`.
+    :func:`foundation.memory.check_memory`.
     """
     return float(bytes_per_entry) * (4.0 * points) ** 2
 
@@ -64,11 +61,11 @@ class LayeringDNS:
             entries (:func:`dense_memory`): a grid whose Jacobian needs more than
             ``max_memory`` is refused here, before anything is allocated.
         q: scaled layering wave number (k = εq), 1e-6 ≤ q < π/ε
-            (:func:`~coefficients.validation.check_wavenumber`); default ``flow.q_c``
+            (:func:`~coefficients.domain.check_wavenumber`); default ``flow.q_c``
             (closed form).
         dissipation: prefactor of eq:chi, ``"paper"`` (ε², default) or ``"literal"`` (1 − e²).
         max_memory: bytes the dense operations may hold (default
-            :func:`~coefficients.validation.memory_limit`: half of the memory available when
+            :func:`~foundation.memory.memory_limit`: half of the memory available when
             each is checked).
 
     Raises:
@@ -141,7 +138,7 @@ class LayeringDNS:
     ) -> None:
         """Refuse dense work of ``needed`` bytes beyond ``max_memory``, before it is allocated;
         the message names ``name`` = ``count`` (default: points = N), the estimate and the
-        limit (:func:`coefficients.validation.check_memory`)."""
+        limit (:func:`foundation.memory.check_memory`)."""
         count = self.points if count is None else count
         check_memory(name, count, needed, memory_limit(self.max_memory), advice)
 

@@ -23,7 +23,7 @@ mean), and with mean n = 0 so is mean m. D_χ is ε² (``"paper"``, the hydrodyn
 
 Every function is written with ``+ − × ÷ **`` and :meth:`PeriodicGrid.derivative`, so it
 evaluates on real arrays (the simulation), complex arrays (complex-step Jacobian) and
-:class:`~coefficients.jets.Jet` series in an amplitude (the weakly nonlinear reduction).
+:class:`~foundation.jets.Jet` series in an amplitude (the weakly nonlinear reduction).
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from coefficients.closure import Closure
-from coefficients.jets import Jet
+from foundation.jets import Jet
 
 from .grid import PeriodicGrid
 
@@ -60,7 +60,7 @@ def transport(nu: Field, e: float, closure: Closure) -> dict[str, Field]:
     tab:subfunctions and ν²g for the paper's) at ν (array or amplitude series).
 
     For a series ν(s) = ν(0) + δ(s), each function is the composition of its exact Taylor
-    series at ν(0) (computed by :class:`~coefficients.jets.Jet`) with δ, so that λ*'s
+    series at ν(0) (computed by :class:`~foundation.jets.Jet`) with δ, so that λ*'s
     d(ν²g)/dν needs no differentiation with respect to s.
     """
     if isinstance(nu, Jet):

@@ -14,7 +14,7 @@ from functools import cached_property
 
 import numpy as np
 
-from coefficients.jets import Jet
+from foundation.jets import Jet
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from coefficients.jets import Jet
+from foundation.jets import Jet
 
 from .dns import T_FACTORS, LayeringDNS
 

@@ -28,8 +28,9 @@ import numpy as np
 
 from coefficients import GranularShear
 from coefficients.hydrodynamics import DISSIPATIONS, base_temperature, dissipation_prefactor
-from coefficients.jets import Jet
-from coefficients.validation import check_memory, integer_at_least, memory_limit, real_scalar
+from foundation.checks import integer_at_least, real_scalar
+from foundation.jets import Jet
+from foundation.memory import check_memory, memory_limit
 
 from .box_equations import BoxFlux
 from .dns import LayeringDNS

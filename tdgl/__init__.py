@@ -4,12 +4,15 @@
 (eq:hybrid_GL3_red, eq:hybrid_GL5_red) are py-pde PDEs; their ``solve`` registers the
 spectral solver under the name "etdrk4".
 
-Three layers, each a sub-package that imports only the ones below it (and :mod:`coefficients`):
+Two layers, each a sub-package that imports only the ones below it (and :mod:`coefficients`,
+:mod:`continuation`, :mod:`foundation`):
 
 * :mod:`tdgl.core` — the equations and the solver (py-pde, numba, scipy.fft);
 * :mod:`tdgl.analysis` — steady states, plane waves, continuation and bifurcation sweeps
-  (pure numpy/scipy, plots with matplotlib);
-* :mod:`tdgl.app` — scenes, the run job, reconstruction, plots and the command line.
+  (pure numpy/scipy, plots with matplotlib).
+
+Scenes, runs, sweeps of runs and the command line are the application, :mod:`granular_tdgl`,
+which imports this package and never the reverse.
 
 Names are imported lazily (PEP 562), so that ``import tdgl.analysis.steady`` or the command
 line's ``coefficients`` sub-command do not pay for importing py-pde and numba.
@@ -45,7 +48,6 @@ _EXPORTS = {
     "PeriodicProblem": "analysis.continuation",
     "solve_steady": "analysis.continuation",
     "continue_branch": "analysis.continuation",
-    "sweep": "app.sweep",
 }
 
 __all__ = sorted(_EXPORTS)

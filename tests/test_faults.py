@@ -12,8 +12,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from benchmarks import faults
-from tdgl.app import problem, resources
-from tdgl.app.scene import SceneError, scene_from_dict
+from granular_tdgl import problem, resources
+from granular_tdgl.scene import SceneError, scene_from_dict
 
 
 @pytest.mark.parametrize("case", faults.CASES, ids=[c.name for c in faults.CASES])

@@ -14,5 +14,5 @@ Modules, one idea each:
 * :mod:`~tdgl.analysis.plot` — its figures (matplotlib, imported inside the functions).
 
 Layer rule: this package imports :mod:`tdgl.core` and :mod:`coefficients` at most, never
-:mod:`tdgl.app`; importing any module here costs neither matplotlib nor py-pde.
+:mod:`granular_tdgl`; importing any module here costs neither matplotlib nor py-pde.
 """

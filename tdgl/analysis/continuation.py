@@ -38,8 +38,8 @@ import numpy as np
 import scipy.linalg
 from scipy.optimize import NoConvergence, newton_krylov
 
-from coefficients.validation import real_scalar
 from continuation import Continuation, Point, Problem
+from foundation.checks import real_scalar
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@
   :func:`mark_time`), or named in the legend when they lie far off the data; legends that
   would cover curves go below the axes (:func:`legend_below`).
 * Every figure is written by :func:`save`; :func:`collect` records the figures saved while
-  it is active (tests/tdgl/app/test_figures.py inspects with it what each command wrote).
+  it is active (tests/granular_tdgl/test_figures.py inspects with it what each command wrote).
 
 Matplotlib is imported inside the functions, so importing this module costs nothing.
 """

@@ -47,7 +47,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from coefficients.validation import ArrayLike, complex_array, positive_array, real_array
+from foundation.checks import ArrayLike, complex_array, positive_array, real_array
 
 from .steady import quadratic_roots
 

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from coefficients.validation import ArrayLike, positive_array, real_array
+from foundation.checks import ArrayLike, positive_array, real_array
 
 BRANCHES = ("trivial", "node", "saddle")
 CLASSES = ("trivial-stable", "supercritical", "subcritical-saturated", "subcritical-unbounded")

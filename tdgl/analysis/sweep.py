@@ -37,12 +37,8 @@ from typing import Literal
 import numpy as np
 
 from coefficients.closure import Closure
-from coefficients.validation import (
-    MEMORY_FRACTION,
-    available_memory,
-    positive_array,
-    real_array,
-)
+from foundation.checks import positive_array, real_array
+from foundation.memory import MEMORY_FRACTION, available_memory
 
 from .roots import crossings, runs, sign_changes, zero_lines
 from .steady import CLASSES, classify, steady_states
@@ -361,7 +357,7 @@ def granular_sweep(
 
     Raises:
         ValueError: unknown ``parameter``, ``values`` not 1-D with at least one point, or a
-            parameter outside its domain (:data:`coefficients.validation.GRANULAR_DOMAIN`).
+            parameter outside its domain (:data:`coefficients.domain.GRANULAR_DOMAIN`).
     """
     if parameter not in PARAMETERS:
         msg = f"parameter = {parameter!r} is not one of {PARAMETERS}"

@@ -6,5 +6,5 @@
 the one step-size controller, the registered schemes ``etdrk4``, ``etd35``, ``dop853``,
 ``lawson8``) → ``solver`` (the py-pde adapter, ``"etdrk4"``); ``wellposedness`` owns the
 decision when a hybrid run may start and drop its ξ-terms; ``errors`` the outcomes.
-Imports nothing from :mod:`tdgl.analysis` or :mod:`tdgl.app`.
+Imports nothing from :mod:`tdgl.analysis` or :mod:`granular_tdgl`.
 """

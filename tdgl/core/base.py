@@ -14,7 +14,7 @@ import numba
 import numpy as np
 from pde import CartesianGrid, PDEBase, ScalarField
 
-from coefficients.validation import complex_scalar
+from foundation.checks import complex_scalar
 
 from . import operators
 from .solver import SpectralSolver

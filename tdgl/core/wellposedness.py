@@ -23,7 +23,7 @@ is still negative but above −tol (−1.3e-8 at τ = 1 still counts as negative
 This module is the one owner of the decision *whether, from when and until when* a hybrid run
 is integrated with its ξ-terms: :func:`plan_hybrid` returns the verdict, the start (moved past an
 ill-posed stretch if asked) and the drop time of the ξ-terms (:func:`hybrid_drop_time`); the
-application (:mod:`tdgl.app.problem`) and the py-pde solver adapter (:mod:`tdgl.core.solver`)
+application (:mod:`granular_tdgl.problem`) and the py-pde solver adapter (:mod:`tdgl.core.solver`)
 both call it.
 """
 

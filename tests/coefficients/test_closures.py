@@ -18,7 +18,7 @@ from coefficients import (
 )
 from coefficients import garzo_dufty as gd
 from coefficients.closure import cooling_from_series
-from coefficients.jets import Jet
+from foundation.jets import Jet
 
 # Hard-disk virial coefficients B_k/B2^{k-1}: B3, B4 exact (4/3 − √3/π; 2 − 9√3/(2π) + 10/π²),
 # B5 numerical (Clisby & McCoy, J. Stat. Phys. 122, 15 (2006)).

@@ -1,4 +1,4 @@
-"""The parameter and wave-number domain (coefficients.validation): where its ends come from,
+"""The parameter and wave-number domain (coefficients.domain): where its ends come from,
 that it is one rule everywhere, and the shared memory guard."""
 
 from __future__ import annotations
@@ -11,15 +11,8 @@ import numpy as np
 import pytest
 
 from coefficients import GranularShear, NoCriticalWavenumberError
-from coefficients.validation import (
-    EPS_MIN,
-    NU_MIN,
-    Q_MIN,
-    available_memory,
-    check_memory,
-    check_wavenumber,
-    memory_limit,
-)
+from coefficients.domain import EPS_MIN, NU_MIN, Q_MIN, check_wavenumber
+from foundation.memory import available_memory, check_memory, memory_limit
 
 
 def table(flow: GranularShear, q: float) -> dict[str, np.ndarray]:

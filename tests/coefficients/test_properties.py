@@ -96,7 +96,7 @@ def test_import_does_not_pull_pde_or_numba():
 
 
 def test_cli_coefficient_table():
-    from tdgl.app.cli import main
+    from granular_tdgl.cli import main
 
     assert main(["coefficients"]) == 0
     assert main(["coefficients", "--nu0", "0.9"]) == 2

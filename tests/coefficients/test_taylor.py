@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from coefficients import GranularShear, g_henderson, g_scaled_particle
-from coefficients.jets import Jet
 from coefficients.transport import eta_star, kappa_star, lambda_star, p_star, xi_star
+from foundation.jets import Jet
 
 E, NU0 = 0.97, 0.45
 

@@ -13,7 +13,8 @@ import pytest
 import threadpoolctl
 
 from coefficients import GranularShear
-from coefficients.validation import check_wavenumber, memory_limit
+from coefficients.domain import check_wavenumber
+from foundation.memory import memory_limit
 from hydro import LayeringDNS, blas
 from hydro.dns import JACOBIAN_BYTES, dense_memory
 from hydro.integrate import run_memory

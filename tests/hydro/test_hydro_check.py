@@ -1,4 +1,4 @@
-"""The hydro-check command (tdgl/app/hydro_check.py) and its uniform-TDGL integrator."""
+"""The hydro-check command (granular_tdgl/hydro_check.py) and its uniform-TDGL integrator."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from coefficients import GranularShear
-from tdgl.app.cli import build_parser
-from tdgl.app.hydro_check import main, uniform_tdgl
+from granular_tdgl.cli import build_parser
+from granular_tdgl.hydro_check import main, uniform_tdgl
 
 
 def test_cubic_blow_up_time_is_the_closed_form():

@@ -19,7 +19,7 @@ solver adapter, the scene validator and the resource estimate):
   weights depend on h cache them per step size), or None;
 - ``adaptive_only``: the scheme refuses fixed steps;
 - ``arrays``: the most complex grid-sized arrays it holds at once, its weight cache included
-  (the resource estimate's solver memory, :mod:`tdgl.app.resources`);
+  (the resource estimate's solver memory, :mod:`granular_tdgl.resources`);
 - :meth:`Scheme.start`: take the physical field A at t as the current state;
 - :meth:`Scheme.trial`: one step of size h from the current state, returned as a
   :class:`Trial` (A at t + h, its max|A|, and the max-norm of the embedded error estimate

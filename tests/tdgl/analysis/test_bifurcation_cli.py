@@ -1,4 +1,5 @@
-"""The ``granular-tdgl bifurcation`` command (tdgl.app.cli._bifurcation) on the analysis layer."""
+"""The ``granular-tdgl bifurcation`` command (granular_tdgl.cli._bifurcation) on the analysis
+layer."""
 
 from __future__ import annotations
 
@@ -9,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
+from granular_tdgl.cli import build_parser, main
 from tdgl.analysis import sweep
-from tdgl.app.cli import build_parser, main
 
 HUGE = "100000000"
 

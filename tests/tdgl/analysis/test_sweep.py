@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from coefficients import GranularShear, NoCriticalWavenumberError
-from coefficients.validation import check_memory
+from foundation.memory import check_memory
 from tdgl.analysis import plot, report, roots, table
 from tdgl.analysis import sweep as sweeps
 from tdgl.analysis.steady import classify
@@ -98,7 +98,7 @@ def _imported_top_level_names(source: str) -> set[str]:
 
 
 def test_modules_and_handler_do_not_import_pde():
-    from tdgl.app import cli
+    from granular_tdgl import cli
 
     for source in (
         *(inspect.getsource(m) for m in (sweeps, roots, table, report, plot)),
@@ -144,9 +144,9 @@ def test_analysis_imports_nothing_from_app_and_stays_cheap():
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom):
                 module = "." * node.level + (node.module or "")
-                assert not module.startswith(("tdgl.app", "..app")), path.name
+                assert not module.startswith(("granular_tdgl", "..app")), path.name
             elif isinstance(node, ast.Import):
-                assert not any(a.name.startswith("tdgl.app") for a in node.names), path.name
+                assert not any(a.name.startswith("granular_tdgl") for a in node.names), path.name
     code = (
         "import sys; import tdgl.analysis.steady, tdgl.analysis.sweep, tdgl.analysis.table, "
         "tdgl.analysis.report, tdgl.analysis.plot, tdgl.analysis.continuation; "

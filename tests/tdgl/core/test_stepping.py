@@ -16,8 +16,8 @@ import pde
 import pytest
 
 import tdgl
-from tdgl.app.problem import resource_estimate
-from tdgl.app.scene import SceneError, default_scene, scene_from_dict
+from granular_tdgl.problem import resource_estimate
+from granular_tdgl.scene import SceneError, default_scene, scene_from_dict
 from tdgl.core import transforms
 from tdgl.core.solver import SpectralSolver
 from tdgl.core.stepping import DEFAULT, SCHEMES, Scheme, scheme_names

@@ -1,0 +1,52 @@
+"""The command line's closure options, ``--g`` and ``--transport`` (docs/hydro.md, "Closures").
+
+``coefficients``, ``bifurcation`` (both models) and ``hydro-check`` take them; a scene names the
+closure as ``model.g`` and ``model.transport`` instead (:mod:`granular_tdgl.scene`). Building the
+parser imports nothing (the command line starts fast); :func:`closure_from` imports
+:mod:`coefficients`.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from coefficients.closure import Closure
+
+
+def closure_from(args: argparse.Namespace) -> Closure:
+    """The :class:`coefficients.Closure` of ``--g``, ``--transport`` (and ``--kappa``);
+    ValueError naming the flag."""
+    from coefficients.closure import TRANSPORTS, Closure
+    from coefficients.radial import RADIAL_DISTRIBUTIONS
+
+    for flag, value, names in (
+        ("--g", args.g, RADIAL_DISTRIBUTIONS),
+        ("--transport", args.transport, TRANSPORTS),
+    ):
+        if value not in names:
+            msg = f"{flag} {value!r}: give one of {', '.join(names)}"
+            raise ValueError(msg)
+    kappa = getattr(args, "kappa", "table")
+    if kappa != "table" and args.transport != "paper":
+        msg = f"--kappa {kappa}: applies to --transport paper (Table 1's two printed κ*)"
+        raise ValueError(msg)
+    return Closure(args.g, args.transport, kappa)
+
+
+def closure_options(parser: argparse.ArgumentParser) -> None:
+    """``--g`` and ``--transport``: the constitutive closure (docs/hydro.md, "Closures")."""
+    parser.add_argument(
+        "--g",
+        default="henderson",
+        help="radial distribution function at contact: henderson (eq:radial, default, "
+        "nu < 0.7), scaled-particle (nu < 0.7), torquato (pole at random close packing "
+        "0.82) or luding (Luding's global EOS, pole at hexagonal packing 0.9069)",
+    )
+    parser.add_argument(
+        "--transport",
+        default="paper",
+        help="transport functions and dissipation: paper (Table 1 and eq:chi, default) or "
+        "garzo-dufty (Garzo & Dufty 1999 for disks, their cooling rate in place of chi)",
+    )

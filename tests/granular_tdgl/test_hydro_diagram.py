@@ -1,0 +1,117 @@
+"""``granular-tdgl bifurcation --model hydro``: the table, the figure, the summary, bad input and
+Ctrl-C (granular_tdgl.hydro_diagram)."""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from coefficients import GranularShear
+from granular_tdgl import cli
+from hydro import LayeringDNS
+from tests.support import ROOT
+
+BOX = LayeringDNS(GranularShear(e=0.99, nu0=0.4, eps=0.01), points=8).grid.length
+COLUMNS = {"model", "branch", "nu0", "amplitude", "nu_max", "nu_min", "stable", "event"}
+
+
+@pytest.fixture(scope="module")
+def diagram(tmp_path_factory):
+    out = tmp_path_factory.mktemp("diagram") / "d"
+    args = ["bifurcation", "--model", "hydro", "--nu0", "0.35:0.38:7", "--box", str(BOX)]
+    args += ["--points", "16", "--out", f"{out}/", "--no-progress"]  # DIR/: created
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        code = cli.main(args)
+    return out, code, printed.getvalue()
+
+
+def _rows(out):
+    with (out / "diagram.csv").open() as handle:
+        return list(csv.DictReader(handle))
+
+
+def test_writes_the_table_with_the_documented_columns(diagram):
+    out, code, _ = diagram
+    assert code == 0 and (out / "diagram.png").stat().st_size > 0
+    rows = _rows(out)
+    assert COLUMNS <= set(rows[0])
+    assert {r["model"] for r in rows} == {"hydro", "tdgl-paper", "tdgl-dns"}
+    assert {r["stable"] for r in rows} <= {"true", "false"}
+    assert {r["event"] for r in rows} <= {"", "onset", "fold", "branch_point", "hopf"}
+
+
+def test_onset_and_fold_rows_tell_the_branch(diagram):
+    out, *_ = diagram
+    rows = [r for r in _rows(out) if r["model"] == "hydro" and r["branch"] == "m=1"]
+    (onset,) = [r for r in rows if r["event"] == "onset"]
+    q = 2 * np.pi / (0.01 * BOX)
+
+    def lapack(nu0: float) -> float:
+        return float(GranularShear(e=0.99, nu0=nu0, eps=0.01).growth_rate(q, "numeric"))
+
+    assert float(onset["nu0"]) == pytest.approx(brentq(lapack, 0.35, 0.38, xtol=1e-14), abs=1e-8)
+    (fold,) = [r for r in rows if r["event"] == "fold"]
+    assert float(fold["nu0"]) < float(onset["nu0"])  # subcritical, with hysteresis
+    after = rows[rows.index(fold) + 1 :]
+    assert all(r["stable"] == "true" for r in after) and float(after[-1]["nu0"]) == 0.38
+    outside = [r for r in rows if r["outside_closure"] == "true"]
+    assert outside and all(float(r["nu_max"]) > 0.7 for r in outside)  # kept, and marked
+
+
+def test_summary_says_both_truths(diagram):
+    *_, text = diagram
+    (branch,) = [line for line in text.splitlines() if "m=1 layers" in line]
+    assert "subcritical" in branch and "hysteresis" in branch and "fold" in branch
+    assert "paper's TDGL" in text and "reduced TDGL" in text
+    assert "layering geometry" in text
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--nu0", "0.35:0.38"], "--box"),
+        (["--nu0", "0.35:0.38", "--box", "1e4:2e4"], "exactly one"),
+        (["--nu0", "0.35:0.38", "--box", "1"], "--box"),
+        (["--nu0", "0.35:0.38", "--box", "1e4", "--points", "17"], "--points 17"),
+        (["--nu0", "0.35:0.38", "--box", "1e4", "--points", "16", "--modes", "3"], "--modes"),
+        (["--nu0", "0.35:0.9", "--box", "1e4"], "--nu0"),
+        (["--nu0", "abc", "--box", "1e4"], "--nu0"),
+        (["--sigma=-1:1:5", "--box", "1e4"], "--sigma"),
+    ],
+)
+def test_bad_input_is_one_line_naming_the_option(args, words, tmp_path, capsys):
+    code = cli.main(["bifurcation", "--model", "hydro", *args, "--out", str(tmp_path / "x")])
+    err = capsys.readouterr().err
+    assert code == 2 and words in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_ctrl_c_keeps_the_rows_computed_and_draws_them(tmp_path):
+    out = tmp_path / "d"
+    command = [sys.executable, "-m", "granular_tdgl.console", "bifurcation", "--model", "hydro"]
+    command += ["--nu0", "0.3:0.6", "--box", str(BOX), "--points", "48", "--out", f"{out}/"]
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    process = subprocess.Popen(command, cwd=ROOT, env=env, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        table = out / "diagram.csv"
+        if table.exists() and any(",m=1," in line for line in table.read_text().splitlines()):
+            break
+        time.sleep(0.2)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    rows = _rows(out)
+    assert any(r["branch"] == "m=1" for r in rows)
+    assert (out / "diagram.png").stat().st_size > 0
+    assert "Traceback" not in err
