@@ -21,8 +21,8 @@ The scene
     ``solver.hybrid_tol`` is fixed at its default-tolerance value 1e-7 for every tolerance: by
     default it is 0.1·tolerance, and it moves the start t_safe (0.55 at 1e-3, 0.80 at 1e-6,
     1.08 at 1e-12), so a tolerance sweep would otherwise compare different problems. Both codes
-    build the same problem from it (coefficients, grid, initial noise, t_safe and the ξ-term drop time are
-    checked equal, and the spectral symbols and nonlinearity are the same code).
+    build the same problem from it (coefficients, grid, initial noise, t_safe and the ξ-term
+    drop time are checked equal, and the spectral symbols and nonlinearity are the same code).
 
 Error
     Relative L2 of the state at τ_c against one reference: this tree's ETDRK4 at tolerance
