@@ -34,7 +34,7 @@ def one_line_notices(program: str) -> Iterator[None]:
     """Within the block, a :class:`RenamedWarning` prints ``PROGRAM: notice: …`` to stderr."""
     shown = warnings.showwarning
 
-    def show(message, category, filename, lineno, file=None, line=None) -> None:  # noqa: ANN001
+    def show(message, category, filename, lineno, file=None, line=None) -> None:
         if issubclass(category, RenamedWarning):
             print(f"{program}: notice: {message}", file=sys.stderr)
         else:
