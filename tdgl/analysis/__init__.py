@@ -7,7 +7,8 @@ Modules, one idea each:
 * :mod:`~tdgl.analysis.continuation` — periodic steady solutions by Newton–Krylov and their
   pseudo-arclength continuation in σ;
 * :mod:`~tdgl.analysis.sweep` — bifurcation sweeps over ν0, e, ε (granular) or σ (generic),
-  the (e, ν0) classification map, the memory a sweep needs;
+  the memory a sweep needs;
+* :mod:`~tdgl.analysis.classification` — the (e, ν0) plane classified at fixed ε;
 * :mod:`~tdgl.analysis.roots` — sign changes and runs along a grid;
 * :mod:`~tdgl.analysis.table` — the CSV schema of a sweep, its writer and reader;
 * :mod:`~tdgl.analysis.report` — the text summary of a sweep;

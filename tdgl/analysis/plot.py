@@ -21,9 +21,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import figures
+from .classification import ClassificationMap
 from .report import fixed_parameters, nothing_to_show_message
 from .steady import BRANCHES
-from .sweep import GRANULAR_CLASSES, SYMBOLS, ClassificationMap, GenericSweep, GranularSweep, Sweep
+from .sweep import GRANULAR_CLASSES, SYMBOLS, GenericSweep, GranularSweep, Sweep
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -310,7 +311,7 @@ def plot_classification_map(cmap: ClassificationMap, path: str | Path | None = N
     """The (e, ν0) plane coloured by class, with σ_c = 0, β̄ = 0 and γ̄ = 0 drawn.
 
     Args:
-        cmap: a :class:`~tdgl.analysis.sweep.ClassificationMap`.
+        cmap: a :class:`~tdgl.analysis.classification.ClassificationMap`.
         path: where to save the PNG (not saved if None).
 
     Returns:

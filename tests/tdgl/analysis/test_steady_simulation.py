@@ -1,4 +1,4 @@
-"""Steady amplitudes and their stability, cross-checked by integrating the TDGL (issue 5).
+"""Steady amplitudes and their stability, cross-checked by integrating the TDGL.
 
 Each case integrates ∂τA = σA + d∂ζ²A + βA|A|² + εγA|A|⁴ with the ETDRK4 solver from a
 small and a large homogeneous amplitude, each with a Fourier perturbation, and compares the

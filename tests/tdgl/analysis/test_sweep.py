@@ -18,6 +18,7 @@ from coefficients import GranularShear, NoCriticalWavenumberError
 from foundation.memory import check_memory
 from tdgl.analysis import plot, report, roots, table
 from tdgl.analysis import sweep as sweeps
+from tdgl.analysis.classification import classification_map
 from tdgl.analysis.steady import classify
 from tdgl.analysis.sweep import generic_sweep, granular_sweep
 
@@ -57,9 +58,7 @@ def test_onset_where_pointwise_q_c_appears(nu_sweep):
 
 
 def test_map_has_onset_line_and_all_classes():
-    cmap = sweeps.classification_map(
-        np.linspace(0.05, 1.0, 12), np.linspace(0.2, 0.4, 41), eps=0.01
-    )
+    cmap = classification_map(np.linspace(0.05, 1.0, 12), np.linspace(0.2, 0.4, 41), eps=0.01)
     assert set(np.unique(cmap.classes)) >= {"trivial-stable", "subcritical-unbounded"}
     assert cmap.onset_line.shape[0] >= 12
     for e, nu in cmap.onset_line[:: max(1, len(cmap.onset_line) // 5)]:
