@@ -279,7 +279,17 @@ BLOCKS = all_blocks()
 
 
 def test_the_docs_have_python_blocks() -> None:
-    assert {b.doc for b in BLOCKS} >= {"README.md", "hydro.md", "sweeps.md"}
+    assert {b.doc for b in BLOCKS} >= {"README.md", "library.md", "hydro.md", "sweeps.md"}
+
+
+def test_the_library_page_shows_the_readme_snippet_as_written() -> None:
+    """The block after ``<!-- readme-snippet -->`` in docs/library.md is
+    examples/readme_snippet.py, the script tests/test_examples.py runs."""
+    text = (ROOT / "docs" / "library.md").read_text(encoding="utf-8")
+    shown = re.search(r"<!-- readme-snippet -->\s*\n```python\n(.*?)```", text, re.DOTALL)
+    assert shown is not None, "docs/library.md has no '<!-- readme-snippet -->' block"
+    snippet = (ROOT / "examples" / "readme_snippet.py").read_text(encoding="utf-8")
+    assert shown.group(1).strip() == snippet.strip()
 
 
 def test_every_not_run_marker_has_a_reason_and_a_block() -> None:
