@@ -14,26 +14,33 @@ coefficients are
     η* = η_k*[1 + 2^{d−1}/(d + 2) φχ(1 + α)] + d/(d + 2) λ*
     ν_κ* = (1 + α)/d χ[(d − 1)/2 + 3(d + 8)(1 − α)/16 + (4 + 5d − 3(4 − d)α)c*/1024]
     κ_k* = (d − 1)/d [1 + (1 + p*)c*/2 + 3·2^{d−3}/(d + 2) φχ(1 + α)²
-           (2α − 1 + ((1 + α)/2 − 5/(3(1 + α)))c*)]/(ν_κ* − 2ζ0*)
+           (2α − 1 + ((1 + α)/2 − (d + 2)/(3(1 + α)))c*)]/(ν_κ* − 2ζ0*)
     κ* = κ_k*[1 + 3·2^{d−2}/(d + 2) φχ(1 + α)]
          + 2^{2d+1}(d − 1)/((d + 2)²π) φ²χ(1 + α)(1 + 7c*/32)
     μ_k* = 2[(1 + φ∂_φ ln χ)ζ0*κ_k* + (d − 1)/(2d) (p* + φ∂_φ p*)c*
-           − 2^{d−1}/(d + 2)(1 + φ/2 ∂_φ ln χ)φχ(1 + α)(α(1 − α) + (4/3 + α(1 − α))c*/4)]
-           /(2ν_κ* − 3ζ0*)
+           − 3·2^{d−2}(d − 1)/(d(d + 2)) (1 + φ/2 ∂_φ ln χ)φχ(1 + α)
+             (α(1 − α) + (2(d − 1)/3 + α(1 − α))c*/4)]/(2ν_κ* − 3ζ0*)
     μ* = μ_k*[1 + 3·2^{d−2}/(d + 2) φχ(1 + α)]
     ζ_U ⊇ ζ10 = −3·2^{d−2}/d φχ(1 − α²)                                  (∇·U part of ζ)
 
 with η = η0η*, κ = κ0κ*, μ = (Tκ0/n)μ*, η0 = (d + 2)Γ(d/2)√(mT)/(8π^{(d−1)/2}σ^{d−1}),
-κ0 = d(d + 2)η0/(2(d − 1)m), ν0 = nT/η0, ζ = ν0ζ0* + ζ_U ∇·U. What is checked, and how: at
-d = 3 every line above but ζ10 is, term by term, the GD99 transcription of MFIX (its
-``GD_99`` kinetic theory, with ∂_φ ln χ where its μ has ∂_φ χ); at d = 2 and α = 1 η*, κ*,
-λ* are Gass's Enskog coefficients of hard disks (= Table tab:subfunctions at e = 1,
-tests/coefficients/test_closures.py); ζ0* is the Maxwellian collision integral (tested by
-quadrature) and ζ10 reproduces the ∇·v part of eq:chi and of Lun et al.'s 3D rate. Not
-verified at d = 2 (the d-dependence of O(c*) and of μ's last bracket is taken as above, from
-the d = 3 form): the c*-terms of ν_κ* and κ_k*, and μ's factors 2^{d−1}/(d + 2) and 4/3.
-Left out: ζ11 c_D, the part of ζ_U from the first-order distribution (its expression could
-not be obtained here; it is O((1 − α)²) in ζ_U). docs/hydro.md, "Closures", says the same.
+κ0 = d(d + 2)η0/(2(d − 1)m), ν0 = nT/η0, ζ = ν0ζ0* + ζ_U ∇·U. What is checked, and how:
+every line but ζ10 is the first Sonine Chapman–Enskog solution of the inelastic Enskog
+equation, evaluated by quadrature at d = 2 and d = 3 (tests/coefficients/
+garzo_dufty_quadrature.py, derived in docs/garzo_dufty_d2.md): each collision frequency,
+source and collisional-transfer integral, linearised in a2 = c*/2 as GD99 do and split into
+its a2⁰ and a2¹ parts, equals its term above to round-off at both d, and η*, κ*, μ*, λ*, ζ0*,
+c* of this module equal the quadrature's for e = 0.5–0.99, ν = 0.05–0.6
+(tests/coefficients/test_garzo_dufty_d2.py). At d = 3 the lines are, term by term, the GD99
+transcription of MFIX (its ``GD_99`` kinetic theory, with ∂_φ ln χ where its μ has ∂_φ χ),
+which the quadrature reproduces; at d = 2 and α = 1 η*, κ*, λ* are Gass's Enskog
+coefficients of hard disks (= Table tab:subfunctions at e = 1,
+tests/coefficients/test_closures.py); ζ10 reproduces the ∇·v part of eq:chi and of Lun et
+al.'s 3D rate. The d-dependence written for κ_k*'s O(c*) collisional term ((d + 2)/(3(1 + α)),
+5/(3(1 + α)) at d = 3) and for μ's last bracket (3·2^{d−2}(d − 1)/(d(d + 2)) and 2(d − 1)/3,
+4/5 and 4/3 at d = 3) is established at d = 2 and 3 only. Left out: ζ11 c_D, the part of ζ_U
+from the first-order distribution (its expression could not be obtained here; it is
+O((1 − α)²) in ζ_U). docs/hydro.md, "Closures", summarises the closure.
 
 In the paper's units (:mod:`coefficients.transport`; m = σ = 1, speeds in U/2, so
 n = 4ν/π, T = θ/2, stresses scaled by π/4) these become p* = ν[1 + (1 + e)νg]/2 (Table 1's),
@@ -111,7 +118,8 @@ def eta_reduced(nu: Value, e: np.ndarray | float, g: RadialDistribution) -> Valu
 
 
 def _kappa_kinetic(nu: Value, gv: Value, e: np.ndarray | float) -> Value:
-    """κ_k* (d = 2)."""
+    """κ_k* (d = 2): [1 + (1 + p*)c*/2 + (3/8)φχ(1 + α)²(2α − 1 + ((1 + α)/2 −
+    4/(3(1 + α)))c*)]/(2(ν_κ* − 2ζ0*))."""
     c = c_star(e)
     collisional = (
         3.0
@@ -119,7 +127,7 @@ def _kappa_kinetic(nu: Value, gv: Value, e: np.ndarray | float) -> Value:
         * nu
         * gv
         * (1.0 + e) ** 2
-        * (2.0 * e - 1.0 + (0.5 * (1.0 + e) - 5.0 / (3.0 * (1.0 + e))) * c)
+        * (2.0 * e - 1.0 + (0.5 * (1.0 + e) - 4.0 / (3.0 * (1.0 + e))) * c)
     )
     bracket = 1.0 + 0.5 * (1.0 + _pressure_reduced(nu, gv, e)) * c + collisional
     return 0.5 * bracket / (_nu_kappa(gv, e) - 2.0 * zeta0_reduced(gv, e))
@@ -134,7 +142,8 @@ def kappa_reduced(nu: Value, e: np.ndarray | float, g: RadialDistribution) -> Va
 
 
 def mu_reduced(nu: Jet, e: np.ndarray | float, g: RadialDistribution) -> Jet:
-    """μ* = nμ/(Tκ0) (d = 2). It contains dχ/dφ, so ``nu`` must be a :class:`Jet` (the result
+    """μ* = nμ/(Tκ0) (d = 2), with the last bracket −(3/8)(1 + φ∂_φ ln χ/2)φχ(1 + α)(α(1 − α)
+    + (2/3 + α(1 − α))c*/4). It contains dχ/dφ, so ``nu`` must be a :class:`Jet` (the result
     is one order shorter)."""
     gj = g(nu)
     order = nu.order - 1
@@ -144,11 +153,11 @@ def mu_reduced(nu: Jet, e: np.ndarray | float, g: RadialDistribution) -> Jet:
     dlng = dg / gv
     pressure = _pressure_reduced(phi, gv, e)
     dpressure = (1.0 + e) * (gv + phi * dg)
-    inelastic = e * (1.0 - e) + 0.25 * (4.0 / 3.0 + e * (1.0 - e)) * c
+    inelastic = e * (1.0 - e) + 0.25 * (2.0 / 3.0 + e * (1.0 - e)) * c
     bracket = (
         (1.0 + phi * dlng) * zeta * _kappa_kinetic(phi, gv, e)
         + 0.25 * (pressure + phi * dpressure) * c
-        - 0.5 * (1.0 + 0.5 * phi * dlng) * phi * gv * (1.0 + e) * inelastic
+        - 0.375 * (1.0 + 0.5 * phi * dlng) * phi * gv * (1.0 + e) * inelastic
     )
     kinetic = 2.0 * bracket / (2.0 * _nu_kappa(gv, e) - 3.0 * zeta)
     return kinetic * (1.0 + 0.75 * phi * gv * (1.0 + e))

@@ -22,7 +22,7 @@ and a2¹ parts (:class:`Pieces`), and :func:`coefficients` assembles η*, λ*, �
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from math import gamma, pi
 
 import numpy as np
@@ -71,7 +71,7 @@ def density(d: int) -> float:
     return 2 ** (d - 1) * d * gamma(d / 2) / pi ** (d / 2)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _rule(d: int, orders: tuple[int, int, int]) -> tuple[np.ndarray, ...]:
     """Nodes and weights: G (n_G^d, d), |g| (n_r,), σ̂ (n_s, d), with the Gaussian weights and
     (2π)^{−d} × area of S^{d−1} folded in."""
@@ -139,7 +139,9 @@ class _Distribution:
         self.temperature = (x - 0.5 * d, (x - 0.5 * d) * s2 - x * ds2)
         self.slope = (-one, ds2 - s2)
         self.heat = (x - 0.5 * (d + 2))[..., None] * v  # S(V)
-        self.traceless = v[..., :, None] * v[..., None, :] - (2 * x / d)[..., None, None] * np.eye(d)
+        self.traceless = v[..., :, None] * v[..., None, :] - (2 * x / d)[..., None, None] * np.eye(
+            d
+        )
 
 
 def _sum(acc: dict, key: str, pair: tuple, weights: np.ndarray) -> None:
@@ -148,7 +150,7 @@ def _sum(acc: dict, key: str, pair: tuple, weights: np.ndarray) -> None:
     acc[key][1] += float(np.sum(pair[1] * weights))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _integrals(d: int, alpha: float, orders: tuple[int, int, int]) -> dict:
     """Every two-particle integral (a2⁰, a2¹) at one α (docs/garzo_dufty_d2.md, (I1)–(I10))."""
     g_nodes, g_weights, radii, r_weights, sigma, s_weights = _rule(d, orders)
@@ -247,7 +249,7 @@ def _one_body(d: int, n_g: int = 8) -> dict:
     }
 
 
-@lru_cache(maxsize=None)
+@cache
 def pieces(d: int, alpha: float, orders: tuple[int, int, int] | None = None) -> Pieces:
     """GD99's pieces at (d, α) from the integrals (docs/garzo_dufty_d2.md, "Assembly")."""
     orders = ORDERS[d] if orders is None else orders

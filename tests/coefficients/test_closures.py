@@ -126,7 +126,9 @@ def test_g_on_complex_steps_and_jets():
 def _gd_d(d, nu, chi, dchi, alpha):
     """GD99's standard first Sonine Navier–Stokes coefficients in d dimensions, written from
     their d-general form (module docstring of coefficients.garzo_dufty), independently of it:
-    (η*, bulk λ*, κ*, μ*, ζ0*)."""
+    (η*, bulk λ*, κ*, μ*, ζ0*). The d-dependence of κ_k*'s O(c*) collisional term and of μ's
+    last bracket is the one the quadrature gives at d = 2 and 3
+    (tests/coefficients/test_garzo_dufty_d2.py)."""
     c = (
         32
         * (1 - alpha)
@@ -164,7 +166,7 @@ def _gd_d(d, nu, chi, dchi, alpha):
             * nu
             * chi
             * (1 + alpha) ** 2
-            * (2 * alpha - 1 + ((1 + alpha) / 2 - 5 / (3 * (1 + alpha))) * c)
+            * (2 * alpha - 1 + ((1 + alpha) / 2 - (d + 2) / (3 * (1 + alpha))) * c)
         )
         / (nu_k - 2 * zeta)
     )
@@ -176,13 +178,15 @@ def _gd_d(d, nu, chi, dchi, alpha):
         * (
             (1 + nu * dchi / chi) * zeta * kap_k
             + (d - 1) / (2 * d) * (p + nu * dp) * c
-            - 2 ** (d - 1)
-            / (d + 2)
+            - 3
+            * 2 ** (d - 2)
+            * (d - 1)
+            / (d * (d + 2))
             * (1 + nu / 2 * dchi / chi)
             * nu
             * chi
             * (1 + alpha)
-            * (alpha * (1 - alpha) + (4 / 3 + alpha * (1 - alpha)) * c / 4)
+            * (alpha * (1 - alpha) + (2 * (d - 1) / 3 + alpha * (1 - alpha)) * c / 4)
         )
         / (2 * nu_k - 3 * zeta)
     )
