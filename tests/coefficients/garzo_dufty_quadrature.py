@@ -232,7 +232,7 @@ def _integrals(d: int, alpha: float, orders: tuple[int, int, int]) -> dict:
     return {k: tuple(v) for k, v in acc.items()}
 
 
-def _one_body(d: int, n_g: int = 8) -> dict:
+def one_body(d: int, n_g: int = 8) -> dict:
     """The kinetic sources ∫S·A_kin and ∫S·B_kin (I11) by Gauss–Hermite in V (weight f_M)."""
     x, w = hermgauss(n_g)
     grids = np.meshgrid(*([np.sqrt(2.0) * x] * d), indexing="ij")
@@ -254,7 +254,7 @@ def pieces(d: int, alpha: float, orders: tuple[int, int, int] | None = None) -> 
     """GD99's pieces at (d, α) from the integrals (docs/garzo_dufty_d2.md, "Assembly")."""
     orders = ORDERS[d] if orders is None else orders
     i = _integrals(d, float(alpha), orders)
-    k = _one_body(d)
+    k = one_body(d)
     h, n_phi = eta0(d), density(d)
 
     def scaled(pair, factor):
