@@ -8,12 +8,12 @@ GD99 do. Units m = T = σ = 1 and n = 1 (the densities enter through φχ, kept 
 
 Each collision integral ∫dV1 dV2 f_M(V1) f_M(V2) ∫dσ̂ Θ(σ̂·g) F(V1, V2, σ̂) is taken in the
 centre-of-mass variables G = (V1 + V2)/2, g = V1 − V2 (weight (2π)^{−d} e^{−G²} e^{−g²/4}):
-Gauss–Hermite in each component of G (exact for the polynomial integrands), Gauss–Legendre
-in |g| on [0, R] with weight |g|^{d−1}e^{−g²/4} (truncation e^{−R²/4}), ĝ fixed along e1
-(every integrand here is a rotation scalar, so ∫dĝ is the area of the unit sphere), and σ̂ on
-the hemisphere σ̂·ĝ > 0: Gauss–Legendre in the polar angle (d = 2) or in cos θ with the
+Gauss–Hermite in each component of G, generalised Gauss–Laguerre in g²/4 for the even and
+the odd part in |g| (both exact for the polynomial integrands), ĝ fixed along e1 (every
+integrand here is a rotation scalar, so ∫dĝ is the area of the unit sphere), and σ̂ on the
+hemisphere σ̂·ĝ > 0: Gauss–Legendre in the polar angle (d = 2) or in cos θ with the
 trapezoid in the azimuth (d = 3). :data:`ORDERS` is converged to round-off
-(tests/coefficients/test_garzo_dufty_d2.py measures it against doubled orders).
+(tests/coefficients/test_garzo_dufty_d2.py measures it against raised orders).
 
 The results are the pieces of each coefficient as functions of α, each split into its a2⁰
 and a2¹ parts (:class:`Pieces`), and :func:`coefficients` assembles η*, λ*, κ*, μ*, ζ0*, c*.
@@ -37,7 +37,10 @@ of degree ≤ 8 in G), generalised Gauss–Laguerre nodes per parity in |g|, ang
 
 @dataclass(frozen=True)
 class Pieces:
-    """The pieces of GD99's coefficients at one (d, α), each a pair (a2⁰ part, a2¹ part)."""
+    """The pieces of GD99's coefficients at one (d, α), each a pair (a2⁰ part, a2¹ part).
+
+    The sources are those of κ_k*(ν_κ* − 2ζ0*) and of μ_k*(2ν_κ* − 3ζ0*)/2 − (1 + φ∂_φ ln χ)
+    ζ0*κ_k*, and of η_k*(ν_η* − ζ0*/2) − 1."""
 
     d: int
     alpha: float
@@ -46,10 +49,10 @@ class Pieces:
     nu_eta: tuple[float, float]  # ν_η*/χ
     nu_kappa: tuple[float, float]  # ν_κ*/χ
     eta_source: tuple[float, float]  # collisional source of η_k per φχ
-    kappa_source: tuple[float, float]  # kinetic + collisional source of κ_k (per 1, per φχ)
-    kappa_source_kinetic: tuple[float, float]
+    kappa_source: tuple[float, float]  # collisional source of κ_k per φχ
+    kappa_source_kinetic: tuple[float, float]  # kinetic source of κ_k
     mu_source: tuple[float, float]  # collisional source of μ_k per φχ(1 + φ∂_φ ln χ / 2)
-    mu_source_kinetic: tuple[float, float]
+    mu_source_kinetic: tuple[float, float]  # kinetic source of μ_k
     eta_transfer: tuple[float, float]  # η_c/η_k per φχ (collisional transfer of f1)
     bulk: tuple[float, float]  # λ*/(φ²χ)
     kappa_transfer: tuple[float, float]  # κ_c/κ_k = μ_c/μ_k per φχ

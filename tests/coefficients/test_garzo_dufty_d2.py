@@ -10,6 +10,8 @@ module's d = 2 η*, κ*, μ*, λ*, ζ0*, c* against the quadrature's.
 
 from __future__ import annotations
 
+from math import gamma
+
 import numpy as np
 import pytest
 
@@ -80,6 +82,18 @@ def test_every_piece_is_the_closed_form(d, alpha):
         / (9 + 24 * d + (8 * d - 41) * alpha + 30 * alpha**2 * (1 - alpha))
     )
     assert 2 * p.a2 == pytest.approx(c, rel=1e-11, abs=1e-14)
+
+
+@pytest.mark.parametrize("d", [2, 3])
+@pytest.mark.parametrize("alpha", [0.9, 0.5])
+def test_mu_source_is_its_gaussian_moments(d, alpha):
+    """The a2⁰ part of μ_k's collisional source integral (I6), by hand: the G, |g| and σ̂
+    moments of σ̂·ΔS give −(3/2)|S^{d−1}|β(1 − β)(1 − 2β), β = (1 + α)/2, in every d (so
+    μ's factor is 3·2^{d−2}(d − 1)/(d(d + 2)), 3/8 at d = 2)."""
+    beta = (1 + alpha) / 2
+    area = 2 * np.pi ** (d / 2) / gamma(d / 2)
+    value = quad._integrals(d, alpha, quad.ORDERS[d])["JB"][0]
+    assert value == pytest.approx(-1.5 * area * beta * (1 - beta) * (1 - 2 * beta), rel=1e-12)
 
 
 @pytest.mark.parametrize("d", [2, 3])
