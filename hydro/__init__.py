@@ -11,8 +11,8 @@ branches of steady layered states (:class:`SteadyLayers`, the steady equations w
 degeneracies removed) from their :func:`onsets` by the project's continuation engine.
 numpy/scipy (and threadpoolctl: :mod:`hydro.blas` sets the BLAS threads of its dense linear
 algebra); depends on :mod:`coefficients` and :mod:`continuation` only (docs/hydro.md). Every
-dense operation is sized before it runs (:func:`hydro.dns.dense_memory`, refused beyond the
-memory limit).
+dense operation is sized before it runs (:func:`hydro.layering_discretisation.dense_memory`,
+refused beyond the memory limit).
 """
 
 from .box_integrate import BoxRun

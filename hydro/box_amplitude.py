@@ -6,9 +6,10 @@ mode: to leading order the primitive deviations are
     (ν − ν0, u − εy, w, θ − θ0) = ε^{1/2} [Ā T φ̄ e^{iky} + c.c.],       k = εq,
 
 with φ̄ the unit right eigenvector of 𝓛0(0, k) (ν-component > 0) and T = diag(1, i, i, 1), as in
-:mod:`hydro.dns`. In two dimensions the envelope's ξ-structure puts the density wave on modes
-(k_x, k_y) with k_x ≠ 0, whose own layering eigenvector is not φ̄ (at k_x = 0.1k the frozen
-block's leading eigenvalue is already 10⁵ times σ_c: shear-driven, non-modal). So
+:mod:`hydro.layering_discretisation`. In two dimensions the envelope's ξ-structure puts the
+density wave on modes (k_x, k_y) with k_x ≠ 0, whose own layering eigenvector is not φ̄ (at
+k_x = 0.1k the frozen block's leading eigenvalue is already 10⁵ times σ_c: shear-driven,
+non-modal). So
 :func:`fields_from_amplitude` gives every Fourier mode of the density wave
 ε^{1/2}[Ā T_ν φ̄_ν e^{iky} + c.c.] the eigenvector of its own block on the layering branch
 (:func:`layering_modes`) — the slow manifold to linear order, no sound waves excited — and
@@ -26,11 +27,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from .dns import T_FACTORS, LayeringDNS
-from .shearing_box import ShearingBoxDNS
+from .box_discretisation import BoxDiscretisation
+from .dns import LayeringDNS
+from .layering_discretisation import T_FACTORS
 
 
-def carrier(box: ShearingBoxDNS, q: float) -> LayeringDNS:
+def carrier(box: BoxDiscretisation, q: float) -> LayeringDNS:
     """The layering discretisation whose critical mode is the carrier k = εq of the box.
 
     Raises:
@@ -48,7 +50,7 @@ def carrier(box: ShearingBoxDNS, q: float) -> LayeringDNS:
     return LayeringDNS(box.flow, count, ny, q=q, dissipation=box.dissipation)
 
 
-def fields_from_amplitude(box: ShearingBoxDNS, amplitude: np.ndarray, q: float) -> dict:
+def fields_from_amplitude(box: BoxDiscretisation, amplitude: np.ndarray, q: float) -> dict:
     """The primitive deviations of the envelope Ā (complex, on the box's grid, shape
     (N_x, N_y)) on the carrier k = εq, on the slow manifold to linear order.
 
@@ -68,7 +70,7 @@ def fields_from_amplitude(box: ShearingBoxDNS, amplitude: np.ndarray, q: float) 
     return box.primitive(box.grid_.forward(2.0 * wave.real) * right, 0.0)
 
 
-def envelope(box: ShearingBoxDNS, fields: dict[str, np.ndarray], q: float) -> np.ndarray:
+def envelope(box: BoxDiscretisation, fields: dict[str, np.ndarray], q: float) -> np.ndarray:
     """Ā(x, y) of laboratory-frame primitive deviations (each (N_x, N_y)) on the carrier
     k = εq, at a time the box has been sheared by whole lengths (then the laboratory grid is
     the sheared one): the layering component of every mode (the left eigenvector of
@@ -89,9 +91,9 @@ def envelope(box: ShearingBoxDNS, fields: dict[str, np.ndarray], q: float) -> np
 
 
 @lru_cache(maxsize=8)
-def layering_modes(box: ShearingBoxDNS) -> tuple[np.ndarray, np.ndarray]:
+def layering_modes(box: BoxDiscretisation) -> tuple[np.ndarray, np.ndarray]:
     """The right and left eigenvectors of every mode's block 𝓛0(k_x, k_y)
-    (:meth:`ShearingBoxDNS.blocks` at zero strain, conservative variables) on the layering
+    (:meth:`BoxDiscretisation.blocks` at zero strain, conservative variables) on the layering
     branch — the eigenvalue of largest real part, as in :class:`~hydro.dns.LayeringDNS` —
     the right one scaled to a unit density component, the left one to left·right = 1; zero
     for the mean mode. Each of shape (4, N_x//2 + 1, N_y), read-only (cached per box: a batched

@@ -25,7 +25,7 @@ The advection by the base flow εy∂_x is absorbed by the sheared frame; −εn
 advecting the base momentum (as in :mod:`hydro.equations`). With ∂_x = 0 these are exactly the
 equations of :class:`hydro.equations.FluxForm`. Written with ``+ − × ÷ **`` and the derivative
 callables only, they evaluate on real arrays (the simulation) and on Taylor jets whose
-derivatives are Fourier multipliers (the linearisation per mode, :mod:`hydro.shearing_box`).
+derivatives are Fourier multipliers (the linearisation per mode, :mod:`hydro.box_discretisation`).
 """
 
 from __future__ import annotations
@@ -68,8 +68,9 @@ class BoxFlux:
     ) -> tuple[list[tuple[Field, Field]], list[Field | None]]:
         """The fluxes (F_x, F_y) and the remaining terms S of each of (ν, m, n, E), so that
         ∂_t c = −∂_x F_x − ∂_y F_y + S (the module docstring; None: S = 0). A spectral code
-        takes the divergence in Fourier space (:meth:`hydro.shearing_box.ShearingBoxDNS.rhs`),
-        one forward transform per flux."""
+        takes the divergence in Fourier space
+        (:meth:`hydro.box_discretisation.BoxDiscretisation.rhs`), one forward transform per
+        flux."""
         nu, m, n, energy = c
         _, u, w, theta = self.primitive(c)
         tr = transport(nu, self.e, self.closure)

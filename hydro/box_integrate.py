@@ -2,8 +2,8 @@
 
 A W-method (:mod:`hydro.rosenbrock`) is linearly implicit and keeps its order for any matrix
 W. Here W is the exact Jacobian of the uniform state, block diagonal in the sheared Fourier
-modes: the 4×4 block of each mode at the middle of the step (:meth:`hydro.shearing_box.
-ShearingBoxDNS.blocks`, 𝓛0 at the Kelvin wavevector), so that the stiff linear dynamics —
+modes: the 4×4 block of each mode at the middle of the step (:meth:`hydro.box_discretisation.
+BoxDiscretisation.blocks`, 𝓛0 at the Kelvin wavevector), so that the stiff linear dynamics —
 sound, diffusion, the shear of every mode — is implicit and each stage costs one batched 4×4
 product (the inverses of I − γhW are formed once per step). The embedded solution gives the
 error estimate, measured against ``rtol`` times the size of the deviation from the uniform
@@ -27,8 +27,8 @@ import scipy.linalg
 
 from foundation.checks import real_scalar
 
+from .box_discretisation import FIELDS, BoxDiscretisation
 from .rosenbrock import TABLEAUS, step
-from .shearing_box import FIELDS, ShearingBoxDNS
 
 METHOD = "ROS34PW2"
 """The default Rosenbrock–W method (:data:`hydro.rosenbrock.TABLEAUS`)."""
@@ -50,7 +50,7 @@ class BoxRun:
     Attributes:
         tau: the output times τ = ε²t.
         nu, u, w, theta: the primitive deviations (ν − ν0, u − εy, w, θ − θ0) in the
-            laboratory frame on :meth:`ShearingBoxDNS.grid`, shape (len(tau), N_x, N_y).
+            laboratory frame on :meth:`BoxDiscretisation.grid`, shape (len(tau), N_x, N_y).
         status: "tau_end", "failed" (a non-physical state, or the step collapsed) or
             "interrupted" (Ctrl-C: the outputs reached so far).
         message: one line saying what happened.
@@ -82,7 +82,7 @@ class BoxStepper:
 
     Args:
         box: the discretisation.
-        spectra: the spectra of c − c0 (:meth:`ShearingBoxDNS.conservative`) at τ.
+        spectra: the spectra of c − c0 (:meth:`BoxDiscretisation.conservative`) at τ.
         tau: the time τ = ε²t of ``spectra``.
         strain: S at τ (0 where the laboratory and sheared grids coincide).
         h: the first trial step (> 0).
@@ -97,7 +97,7 @@ class BoxStepper:
 
     def __init__(
         self,
-        box: ShearingBoxDNS,
+        box: BoxDiscretisation,
         spectra: np.ndarray,
         *,
         tau: float = 0.0,
@@ -207,7 +207,7 @@ class BoxStepper:
 
 
 def run(
-    box: ShearingBoxDNS,
+    box: BoxDiscretisation,
     initial: dict[str, np.ndarray],
     tau_end: float,
     outputs: list[float] | np.ndarray,
@@ -224,7 +224,7 @@ def run(
 
     Args:
         box: the discretisation.
-        initial: deviations by name (:data:`hydro.shearing_box.FIELDS`; missing ones zero).
+        initial: deviations by name (:data:`hydro.box_discretisation.FIELDS`; missing ones zero).
         tau_end: the final τ > 0.
         outputs: the output times.
         rtol: relative tolerance (of the deviation from uniform shear).
@@ -275,7 +275,7 @@ class _MeanColumn:
     layer's own stiffness (sound and diffusion where ν and θ differ by O(1) from ν0, θ0) is
     implicit too; the other rows keep the uniform-state blocks."""
 
-    def __init__(self, box: ShearingBoxDNS, mean: np.ndarray, gamma_h: float) -> None:
+    def __init__(self, box: BoxDiscretisation, mean: np.ndarray, gamma_h: float) -> None:
         self.box = box
         self.jacobian = box.column.jacobian(mean) / box.eps**2
         size = self.jacobian.shape[0]
@@ -283,7 +283,7 @@ class _MeanColumn:
 
     @classmethod
     def where_needed(
-        cls, box: ShearingBoxDNS, spectra: np.ndarray, gamma_h: float
+        cls, box: BoxDiscretisation, spectra: np.ndarray, gamma_h: float
     ) -> _MeanColumn | _UniformColumn:
         """The dense column where the x-mean state departs from uniform by more than
         :data:`LAYER`, else the blocks alone."""
@@ -327,7 +327,7 @@ class _UniformColumn:
         return others
 
 
-def _unphysical(box: ShearingBoxDNS, spectra: np.ndarray) -> str | None:
+def _unphysical(box: BoxDiscretisation, spectra: np.ndarray) -> str | None:
     """Why the state is not physical (ν outside (0, pole of g), θ ≤ 0), or None."""
     c = box.grid_.inverse(spectra) + box.base[:, None, None]
     if not np.all(np.isfinite(c)):

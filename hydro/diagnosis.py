@@ -17,8 +17,9 @@ import numpy as np
 
 from foundation.jets import Jet
 
-from .dns import T_FACTORS, LayeringDNS
+from .dns import LayeringDNS
 from .equations import transport
+from .layering_discretisation import T_FACTORS
 
 
 @dataclass(frozen=True)

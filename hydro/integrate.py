@@ -19,8 +19,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .blas import one_blas_thread
-from .dns import LayeringDNS, dense_memory
-from .reduction import slow_manifold
+from .layering_discretisation import LayeringDiscretisation, dense_memory
+from .reduction import LandauCoefficients, landau, slow_manifold
 
 _DEFAULT = object()
 RUN_BYTES = 144
@@ -89,7 +89,7 @@ def _check_positive(name: str, value: object) -> float:
 
 @one_blas_thread()
 def run(
-    dns: LayeringDNS,
+    dns: LayeringDiscretisation,
     amplitude: float = 0.01,
     tau_end: float = 1.2e5,
     *,
@@ -99,6 +99,7 @@ def run(
     steady_tol: float = 1e-3,
     state: np.ndarray | None = None,
     progress: Callable[[float], None] | None = None,
+    reduction: Callable[[LayeringDiscretisation], LandauCoefficients] = landau,
 ) -> DNSRun:
     """Integrate eq:hy1–eq:hy4 from the slow manifold at TDGL amplitude Ā(0) = ``amplitude``.
 
@@ -121,6 +122,9 @@ def run(
         progress: called, as the run goes, with the τ where its latest accepted step began,
             and last with the τ the run ends at (for a progress bar: increasing, never
             beyond that end, even where a step overshoots a stopping event).
+        reduction: computes the weakly nonlinear reduction of ``dns`` the run starts from
+            (its σ and slow manifold), after the checks; default :func:`hydro.reduction.landau`
+            (:meth:`hydro.dns.LayeringDNS.run` passes its cached ``LayeringDNS.landau``).
 
     Returns:
         :class:`DNSRun`.
@@ -148,7 +152,7 @@ def run(
         raise ValueError(msg)
     dns.check_memory(dense_memory(dns.points, RUN_BYTES))
     dns.check_memory(run_memory(dns.points, outputs), "outputs", outputs, "use fewer outputs")
-    lc = dns.landau()
+    lc = reduction(dns)
     z0 = dns.uniform_state()
     z_start = slow_manifold(dns, lc, amplitude) if state is None else np.asarray(state, float)
     prim0 = dns.primitive(z_start)

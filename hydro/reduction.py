@@ -32,7 +32,7 @@ import numpy as np
 
 from foundation.jets import Jet
 
-from .dns import T_FACTORS, LayeringDNS
+from .layering_discretisation import T_FACTORS, LayeringDiscretisation
 
 ORDER = 3
 
@@ -83,7 +83,7 @@ class LandauCoefficients:
     points: int
 
 
-def _series(dns: LayeringDNS, directions: np.ndarray, primitive: bool = False) -> tuple:
+def _series(dns: LayeringDiscretisation, directions: np.ndarray, primitive: bool = False) -> tuple:
     """Q(x) and K(x) of F (or of the primitive map) for directions x of shape (B, 4, N)."""
     base = dns.uniform_state().reshape(4, dns.points)
     fields = [Jet([base[a], directions[:, a, :], *([0.0] * (ORDER - 1))]) for a in range(4)]
@@ -97,7 +97,13 @@ def _series(dns: LayeringDNS, directions: np.ndarray, primitive: bool = False) -
     return quad, cubic
 
 
-def _forms(dns: LayeringDNS, v_mode: np.ndarray, h2: np.ndarray, h0: np.ndarray, primitive: bool):
+def _forms(
+    dns: LayeringDiscretisation,
+    v_mode: np.ndarray,
+    h2: np.ndarray,
+    h0: np.ndarray,
+    primitive: bool,
+):
     """C(V,V,V̄)/2, B(V,H0), B(V̄,H2) at mode m_c (4-vectors each)."""
     m = dns.critical_mode
     vv = v_mode
@@ -112,7 +118,7 @@ def _forms(dns: LayeringDNS, v_mode: np.ndarray, h2: np.ndarray, h0: np.ndarray,
     return (dns.grid.mode(f, m) for f in (0.5 * c_vvv, b_vh0, b_vh2))
 
 
-def _slaving(dns: LayeringDNS, lam: float, v: np.ndarray, left: np.ndarray) -> Slaving:
+def _slaving(dns: LayeringDiscretisation, lam: float, v: np.ndarray, left: np.ndarray) -> Slaving:
     m = dns.critical_mode
     v_mode = v[:, None] * dns.grid.wave(m)[None, :]
     quad, _ = _series(dns, np.stack([v_mode, v_mode + np.conj(v_mode), v_mode - np.conj(v_mode)]))
@@ -151,7 +157,7 @@ def _slaving(dns: LayeringDNS, lam: float, v: np.ndarray, left: np.ndarray) -> S
     )
 
 
-def landau(dns: LayeringDNS) -> LandauCoefficients:
+def landau(dns: LayeringDiscretisation) -> LandauCoefficients:
     """Cubic Landau coefficient of the discretised equations at the critical mode.
 
     Args:
@@ -177,7 +183,9 @@ def landau(dns: LayeringDNS) -> LandauCoefficients:
     )
 
 
-def slow_manifold(dns: LayeringDNS, lc: LandauCoefficients, amplitude: complex) -> np.ndarray:
+def slow_manifold(
+    dns: LayeringDiscretisation, lc: LandauCoefficients, amplitude: complex
+) -> np.ndarray:
     """The state c0 + aV + a²H2 + |a|²H0 + c.c. (growing-mode slaving), a = ε^{1/2}Ā, flat."""
     a = np.sqrt(dns.eps) * amplitude
     m = dns.critical_mode

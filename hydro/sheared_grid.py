@@ -14,9 +14,9 @@ lattice again: k_y(t) = 2π(n_y − n_x)/L_y, so the remap relabels each mode (n
 applied to the *physical* wavevector (|k_x| and |k_y(t)|), so that modes sheared out of the
 band are zero before they could wrap around at a remap, and the ones sheared in start at zero.
 The k_x = 0 row is not sheared and never wraps around: it keeps every k_y, so that the
-x-average is exactly the 1D layering discretisation (:mod:`hydro.dns`, validated through the
-dense layer). Masked at 2/3 as well, a dense layer at 8–16 points per wavelength spiked
-towards ν = 1, θ → 0 until the step collapsed (docs/hydro.md, "The 2D question").
+x-average is exactly the 1D layering discretisation (:mod:`hydro.layering_discretisation`,
+validated through the dense layer). Masked at 2/3 as well, a dense layer at 8–16 points per
+wavelength spiked towards ν = 1, θ → 0 until the step collapsed (docs/hydro.md, "The 2D question").
 
 Layout: real fields on (N_x, N_y) points, "ij" indexing; spectra ``numpy.fft.rfftn`` over
 axes (y, x), i.e. the real transform along x: shape (N_x//2 + 1, N_y), k_x ≥ 0 rows. Even N:

@@ -39,7 +39,8 @@ import scipy.linalg
 from coefficients import Closure, GranularShear
 from continuation import Problem
 
-from .dns import LayeringDNS, dense_memory
+from .dns import LayeringDNS
+from .layering_discretisation import dense_memory
 
 PARAMETERS: dict[str, str] = {"nu0": "ν0", "e": "e", "eps": "ε", "box": "L"}
 """The continuation parameters and their symbols (the box length L in particle diameters)."""
@@ -66,7 +67,7 @@ class Setting:
             :data:`~coefficients.radial.RADIAL_DISTRIBUTIONS`).
         kappa_form: "table" or "appendix".
         transport: "paper" (default) or "garzo-dufty" (:class:`~coefficients.Closure`).
-        dissipation: "paper" (default) or "literal" (:mod:`hydro.dns`).
+        dissipation: "paper" (default) or "literal" (:mod:`hydro.layering_discretisation`).
     """
 
     e: float

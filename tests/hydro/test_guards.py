@@ -16,8 +16,8 @@ from coefficients import GranularShear
 from coefficients.domain import check_wavenumber
 from foundation.memory import memory_limit
 from hydro import LayeringDNS, blas
-from hydro.dns import JACOBIAN_BYTES, dense_memory
 from hydro.integrate import run_memory
+from hydro.layering_discretisation import JACOBIAN_BYTES, dense_memory
 
 FLOW = GranularShear(e=0.99, nu0=0.4, eps=0.01)
 

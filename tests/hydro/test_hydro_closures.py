@@ -15,7 +15,7 @@ import pytest
 from coefficients import RADIAL_DISTRIBUTIONS, TRANSPORTS, Closure, GranularShear
 from coefficients.hydrodynamics import linearized_operator
 from hydro import LayeringDNS, ShearingBoxDNS, fit_cubic
-from hydro.dns import T_FACTORS
+from hydro.layering_discretisation import T_FACTORS
 from hydro.steady import Setting, summarize
 
 E, EPS = 0.99, 0.01
