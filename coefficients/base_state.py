@@ -7,7 +7,9 @@ from functools import cached_property
 
 import numpy as np
 
-from .closure import Closure
+from foundation.jets import Jet
+
+from .closure import Closure, Number
 from .taylor import TaylorCoefficients, taylor_coefficients
 
 
@@ -61,7 +63,7 @@ class BaseState:
 
     @cached_property
     def _cooling(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return self.closure.linear_cooling(self)
+        return linear_cooling(self.closure, self)
 
     @property
     def c1(self) -> np.ndarray:
@@ -94,3 +96,28 @@ class BaseState:
         """r_c = ξ0/2 + η0/4 + 2p0²κ0/(θ0 J²), ap:eq:rarbrc (sound damping)."""
         t = self.taylor
         return t.xi0 / 2.0 + t.eta0 / 4.0 + 2.0 * t.p0**2 * t.kappa0 / (self.theta0 * self.J**2)
+
+
+def linear_cooling(closure: Closure, s: BaseState) -> tuple[Number, Number, Number]:
+    """The dissipation's parts of c1, c2, c3 (eq:L0, below eq:L2) under ``closure``:
+    c1 = η1 − a1, c2 = 2p0 − a2, c3 = η0/(2θ0) − a3 (printed for the paper, from jets
+    otherwise)."""
+    t, th, nu0, eps = s.taylor, s.theta0, s.nu0, s.eps
+    if closure.transport == "paper":
+        return (
+            np.sqrt(2.0 / np.pi) * (t.g0 + nu0 * t.g1) * th**1.5,
+            0.75 * eps**2 * nu0 * t.g0 * th,
+            3.0 / np.sqrt(2.0 * np.pi) * nu0 * t.g0 * np.sqrt(th),
+        )
+    return cooling_from_series(closure, s)
+
+
+def cooling_from_series(closure: Closure, s: BaseState) -> tuple[Number, Number, Number]:
+    """(a1, a2, a3) of :func:`linear_cooling` from the jets of χ0*/ν and χ1*/ν at ν0:
+    a1 = 2θ0^{3/2}X1, a2 = 2ε²θ0Y0, a3 = 3θ0^{1/2}X0 (valid for every closure; for the
+    paper's it reproduces the printed forms, a test)."""
+    nu = Jet.variable(s.nu0, 1)
+    chi0, chi1 = closure.cooling(nu, s.e)
+    x, y = chi0 / nu, chi1 / nu
+    th = s.theta0
+    return 2.0 * th**1.5 * x[1], 2.0 * s.eps**2 * th * y[0], 3.0 * np.sqrt(th) * x[0]

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -37,9 +36,6 @@ from foundation.jets import Jet
 
 from . import garzo_dufty, transport
 from .radial import POLES, RADIAL_DISTRIBUTIONS, VALIDITY, RadialDistribution
-
-if TYPE_CHECKING:
-    from .base_state import BaseState
 
 TRANSPORTS: tuple[str, ...] = ("paper", "garzo-dufty")
 """The transport choices: Table tab:subfunctions with eq:chi, or Garzó & Dufty (1999)."""
@@ -244,29 +240,6 @@ class Closure:
         if self.transport == "paper":
             return transport.theta0_unscaled(nu0, e, eps, self.g_function)
         return eps**2 * self.theta0(nu0, e) / (1.0 - e**2)
-
-    def linear_cooling(self, s: BaseState) -> tuple[Number, Number, Number]:
-        """The dissipation's parts of c1, c2, c3 (eq:L0, below eq:L2): c1 = η1 − a1,
-        c2 = 2p0 − a2, c3 = η0/(2θ0) − a3 (printed for the paper, from jets otherwise)."""
-        t, th, nu0, eps = s.taylor, s.theta0, s.nu0, s.eps
-        if self.transport == "paper":
-            return (
-                np.sqrt(2.0 / np.pi) * (t.g0 + nu0 * t.g1) * th**1.5,
-                0.75 * eps**2 * nu0 * t.g0 * th,
-                3.0 / np.sqrt(2.0 * np.pi) * nu0 * t.g0 * np.sqrt(th),
-            )
-        return cooling_from_series(self, s)
-
-
-def cooling_from_series(closure: Closure, s: BaseState) -> tuple[Number, Number, Number]:
-    """(a1, a2, a3) of :meth:`Closure.linear_cooling` from the jets of χ0*/ν and χ1*/ν at ν0:
-    a1 = 2θ0^{3/2}X1, a2 = 2ε²θ0Y0, a3 = 3θ0^{1/2}X0 (valid for every closure; for the
-    paper's it reproduces the printed forms, a test)."""
-    nu = Jet.variable(s.nu0, 1)
-    chi0, chi1 = closure.cooling(nu, s.e)
-    x, y = chi0 / nu, chi1 / nu
-    th = s.theta0
-    return 2.0 * th**1.5 * x[1], 2.0 * s.eps**2 * th * y[0], 3.0 * np.sqrt(th) * x[0]
 
 
 DEFAULT = Closure()

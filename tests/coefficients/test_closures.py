@@ -17,7 +17,7 @@ from coefficients import (
     transport,
 )
 from coefficients import garzo_dufty as gd
-from coefficients.closure import cooling_from_series
+from coefficients.base_state import cooling_from_series, linear_cooling
 from foundation.jets import Jet
 
 # Hard-disk virial coefficients B_k/B2^{k-1}: B3, B4 exact (4/3 − √3/π; 2 − 9√3/(2π) + 10/π²),
@@ -369,7 +369,7 @@ def test_paper_closure_general_forms_are_its_printed_ones():
         rtol=1e-14,
     )
     for jets, printed in zip(
-        cooling_from_series(closure, flow.base), closure.linear_cooling(flow.base), strict=True
+        cooling_from_series(closure, flow.base), linear_cooling(closure, flow.base), strict=True
     ):
         np.testing.assert_allclose(jets, printed, rtol=1e-13)
 
