@@ -15,6 +15,7 @@ import numpy as np
 
 from coefficients.domain import check_parameter, check_wavenumber
 from foundation.checks import check_range
+from foundation.renames import renamed
 
 from . import amplitude, layering
 from .base_state import BaseState
@@ -26,8 +27,8 @@ from .radial import RadialDistribution
 from .taylor import TaylorCoefficients
 from .tdgl_coefficients import TDGLCoefficients
 
-Method = Literal["analytic", "numeric"]
-TDGLMethod = Literal["analytic", "numeric", "integrated"]
+Route = Literal["analytic", "numeric"]
+TDGLRoute = Literal["analytic", "numeric", "integrated"]
 
 
 class NoCriticalWavenumberError(ValueError):
@@ -171,7 +172,11 @@ class GranularShear:
         return check_wavenumber("q", q, self.eps)
 
     def growth_rate(
-        self, q: float | np.ndarray, method: Literal["analytic", "numeric", "reduced"] = "numeric"
+        self,
+        q: float | np.ndarray,
+        route: Literal["analytic", "numeric", "reduced"] = "numeric",
+        *,
+        method: str | None = None,
     ) -> np.ndarray:
         """σ(q)/ε² of the layering mode.
 
@@ -179,18 +184,20 @@ class GranularShear:
             q: scaled wave number (k_y0 = εq), 1e-6 ≤ q < π/ε
                 (:func:`~coefficients.domain.check_wavenumber`); broadcasts with the
                 parameters.
-            method: "numeric" (largest real LAPACK eigenvalue of 𝓛0(0, εq), eq:eigen_pb),
+            route: "numeric" (largest real LAPACK eigenvalue of 𝓛0(0, εq), eq:eigen_pb),
                 "analytic" (r2 q² + r4 q⁴, eq:dispersion) or "reduced" (σ2^(1)(q) of
                 eq:sigma2_ap, before the expansion in q).
+            method: the old spelling of ``route`` (a :class:`~foundation.renames.RenamedWarning`).
         """
+        route = _route(route, method)
         q = self._q(q)
-        if method == "numeric":
+        if route == "numeric":
             return layering.growth_rate_numeric(self.base, q)
-        if method == "analytic":
+        if route == "analytic":
             return self.r2 * q**2 + self.r4 * q**4
-        if method == "reduced":
+        if route == "reduced":
             return layering.sigma2(self.base, q)
-        msg = f"method = {method!r} is not one of 'numeric', 'analytic', 'reduced'"
+        msg = f"route = {route!r} is not one of 'numeric', 'analytic', 'reduced'"
         raise ValueError(msg)
 
     @cached_property
@@ -254,14 +261,18 @@ class GranularShear:
         """The maximum of the LAPACK growth rate (NaN where it has no interior maximum)."""
         return layering.q_c_numeric(self.base)
 
-    def eigenvectors(self, q: float | np.ndarray, method: Method = "analytic") -> Eigenvectors:
-        """Right and left layering eigenvectors at q (eq:varphiq, eq:adjointq, or LAPACK)."""
+    def eigenvectors(
+        self, q: float | np.ndarray, route: Route = "analytic", *, method: str | None = None
+    ) -> Eigenvectors:
+        """Right and left layering eigenvectors at q: ``route`` "analytic" (eq:varphiq,
+        eq:adjointq) or "numeric" (LAPACK); ``method`` is its old spelling."""
+        route = _route(route, method)
         q = self._q(q)
-        if method == "analytic":
+        if route == "analytic":
             return layering.eigenvectors_analytic(self.base, q)
-        if method == "numeric":
+        if route == "numeric":
             return layering.eigenvectors_numeric(self.base, q)
-        msg = f"method = {method!r} is not one of 'analytic', 'numeric'"
+        msg = f"route = {route!r} is not one of 'analytic', 'numeric'"
         raise ValueError(msg)
 
     # --- Section 3.2 and Appendix C: non-layering mode -------------------------------------
@@ -276,16 +287,22 @@ class GranularShear:
 
     # --- Section 4: amplitude equations ----------------------------------------------------
     def amplitude(
-        self, method: Method = "analytic", q: float | np.ndarray | None = None
+        self,
+        route: Route = "analytic",
+        q: float | np.ndarray | None = None,
+        *,
+        method: str | None = None,
     ) -> AmplitudeCoefficients:
         """σ_c, d̄, β̄, γ̄ at q (default :attr:`q_c`), vectorised over the parameters.
 
-        "analytic": r2q² + r4q⁴ and Table tab:TDGL_constants; "numeric": the LAPACK growth
-        rate and eqs. all_d, all_beta, all_gamma with LAPACK eigenvectors, β̄ = β/ε, γ̄ = γ/ε.
+        ``route`` "analytic": r2q² + r4q⁴ and Table tab:TDGL_constants; "numeric": the LAPACK
+        growth rate and eqs. all_d, all_beta, all_gamma with LAPACK eigenvectors, β̄ = β/ε,
+        γ̄ = γ/ε. ``method`` is the old spelling of ``route``.
         """
+        route = _route(route, method)
         q = self.q_c if q is None else self._q(q)
         s = self.base
-        if method == "analytic":
+        if route == "analytic":
             v = layering.eigenvectors_analytic(s, q)
             return AmplitudeCoefficients(
                 q,
@@ -293,9 +310,9 @@ class GranularShear:
                 amplitude.d_bar_closed(s, v, q),
                 amplitude.beta_bar_closed(s, v, q),
                 amplitude.gamma_bar_closed(s, v, q),
-                method,
+                route,
             )
-        if method == "numeric":
+        if route == "numeric":
             v = layering.eigenvectors_numeric(s, q)
             return AmplitudeCoefficients(
                 q,
@@ -303,27 +320,30 @@ class GranularShear:
                 amplitude.d_definition(s, v.right, v.left),
                 amplitude.beta_definition(s, v.right, v.left) / s.eps,
                 amplitude.gamma_definition(s, v.right, v.left) / s.eps,
-                method,
+                route,
             )
-        msg = f"method = {method!r} is not one of 'analytic', 'numeric'"
+        msg = f"route = {route!r} is not one of 'analytic', 'numeric'"
         raise ValueError(msg)
 
     def tdgl(
         self,
-        method: TDGLMethod = "analytic",
+        route: TDGLRoute = "analytic",
         q: float | None = None,
         qx: float | None = None,
+        *,
+        method: str | None = None,
     ) -> TDGLCoefficients:
         """The coefficients of eq:hybrid_GL5_red at one parameter point.
 
         Args:
-            method: "analytic" (Table tab:TDGL_constants with the Appendix C Kelvin mode),
+            route: "analytic" (Table tab:TDGL_constants with the Appendix C Kelvin mode),
                 "numeric" (eqs. all_d … all_d2 with LAPACK eigenvectors and the Appendix C
                 Kelvin mode) or "integrated" (as "numeric", with the Kelvin mode integrated
                 from eq:linearized by solve_ivp, docs/errata.md item 8).
-            q: layering wave number (default :attr:`q_c`, for every method).
+            q: layering wave number (default :attr:`q_c`, for every route).
             qx: stream-wise wave number of the non-layering mode (default q, see
                 docs/errata.md: the paper does not state it).
+            method: the old spelling of ``route`` (a :class:`~foundation.renames.RenamedWarning`).
 
         Returns:
             A :class:`TDGLCoefficients` whose d1, d2 are vectorised callables of τ.
@@ -331,14 +351,15 @@ class GranularShear:
         if self.shape != ():
             msg = f"tdgl() needs one parameter point; this flow has shape {self.shape}"
             raise ValueError(msg)
-        if method not in ("analytic", "numeric", "integrated"):
-            msg = f"method = {method!r} is not one of 'analytic', 'numeric', 'integrated'"
+        route = _route(route, method)
+        if route not in ("analytic", "numeric", "integrated"):
+            msg = f"route = {route!r} is not one of 'analytic', 'numeric', 'integrated'"
             raise ValueError(msg)
         q = float(self.q_c if q is None else self._q(q))
         qx = q if qx is None else float(check_range("qx", qx, 0.0))
         s, eps = self.base, float(self.eps)
-        coeffs = self.amplitude("analytic" if method == "analytic" else "numeric", q)
-        if method == "analytic":
+        coeffs = self.amplitude("analytic" if route == "analytic" else "numeric", q)
+        if route == "analytic":
             vectors = layering.eigenvectors_analytic(s, np.asarray(q))
 
             def mode(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -347,7 +368,7 @@ class GranularShear:
                 )
         else:
             left = layering.eigenvectors_numeric(s, np.asarray(q)).left
-            if method == "numeric":
+            if route == "numeric":
 
                 def phi_nl(t: np.ndarray) -> np.ndarray:
                     return kelvin_mode_analytic(s, t, qx)
@@ -366,8 +387,16 @@ class GranularShear:
             q_c=q,
             d1=_component(mode, 0),
             d2=_component(mode, 1),
-            method=method,
+            method=route,
         )
+
+
+def _route(route: str, method: str | None) -> str:
+    """``route``, or the old keyword ``method`` where it was given (with its notice)."""
+    if method is None:
+        return route
+    renamed("method=", "route=", stacklevel=4)
+    return method
 
 
 def _component(

@@ -1,4 +1,5 @@
-"""The TDGL coefficients implied by the hydrodynamics (scene hook ``model.method = "dns"``).
+"""The TDGL coefficients implied by the hydrodynamics (route "hydro-reduction", scene
+``model.route = "hydro-reduction"``).
 
 σ_c is the growth rate of the DNS's own linearisation (= LAPACK), d the curvature of that
 growth rate, d = −(1/2) d²σ/dq² at q (the diffusion constant of any amplitude equation of a
@@ -55,8 +56,8 @@ def tdgl_coefficients(
         points: grid of the reduction (its result does not depend on it for points ≥ 10).
 
     Returns:
-        :class:`~coefficients.TDGLCoefficients` with method "dns" or "dns-static"
-        (d̄1 = d̄2 = 0: the layering geometry has no ξ).
+        :class:`~coefficients.TDGLCoefficients` with method "hydro-reduction" or
+        "hydro-reduction-static" (d̄1 = d̄2 = 0: the layering geometry has no ξ).
 
     Raises:
         ValueError: where d = −σ''(q)/2 ≤ 0, naming q, the dissipation and d. This is an
@@ -97,7 +98,7 @@ def tdgl_coefficients(
         gamma=gamma,
         eps=dns.eps,
         q_c=dns.q,
-        method="dns" if slaving == "dynamic" else "dns-static",
+        method="hydro-reduction" if slaving == "dynamic" else "hydro-reduction-static",
     )
 
 

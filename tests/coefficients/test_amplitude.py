@@ -6,6 +6,7 @@ import pytest
 from coefficients import GranularShear, TDGLCoefficients
 from coefficients import amplitude as amp
 from coefficients.nonlayering import kelvin_mode_analytic
+from foundation.renames import RenamedWarning
 from tests.support import hydrodynamic_limit, measured_order
 
 EPS_LADDER = np.array([0.04, 0.02, 0.01, 0.005])
@@ -90,8 +91,8 @@ def test_d1_d2_definition_matches_hand_evaluation(paper_flow):
 
 
 def test_d1_d2_decay_and_are_vectorised(paper_flow):
-    for method in ("analytic", "numeric", "integrated"):
-        c = paper_flow.tdgl(method)
+    for route in ("analytic", "numeric", "integrated"):
+        c = paper_flow.tdgl(route)
         tau = np.array([0.0, 0.1, 1.0, 10.0])
         d1 = c.d1(tau)
         assert d1.shape == (4,) and isinstance(c.d1(0.1), float)
@@ -107,5 +108,31 @@ def test_tdgl_returns_the_value_type(paper_flow):
     )
     with pytest.raises(ValueError, match="one parameter point"):
         GranularShear(e=0.99, nu0=[0.4, 0.5], eps=0.01).tdgl()
-    with pytest.raises(ValueError, match="method"):
+    with pytest.raises(ValueError, match="route"):
         paper_flow.tdgl("lapack")
+
+
+def test_the_old_keyword_method_is_route(paper_flow):
+    """``method=`` still chooses the route, with the notice naming ``route=``."""
+    tau = np.array([0.0, 1.0])
+    for route in ("analytic", "numeric", "integrated"):
+        new = paper_flow.tdgl(route=route)
+        with pytest.warns(RenamedWarning, match=r"^'method=' is now 'route='$"):
+            old = paper_flow.tdgl(method=route)
+        assert (old.sigma_c, old.d, old.beta, old.gamma) == (
+            new.sigma_c,
+            new.d,
+            new.beta,
+            new.gamma,
+        )
+        np.testing.assert_array_equal(old.d1(tau), new.d1(tau))
+        np.testing.assert_array_equal(old.d2(tau), new.d2(tau))
+    q = float(paper_flow.q_c)
+    with pytest.warns(RenamedWarning):
+        assert paper_flow.growth_rate(q, method="reduced") == paper_flow.growth_rate(q, "reduced")
+    with pytest.warns(RenamedWarning):
+        old = paper_flow.amplitude(method="numeric")
+    assert vars(old) == vars(paper_flow.amplitude(route="numeric"))
+    with pytest.warns(RenamedWarning):
+        old = paper_flow.eigenvectors(q, method="numeric")
+    np.testing.assert_array_equal(old.right, paper_flow.eigenvectors(q, "numeric").right)

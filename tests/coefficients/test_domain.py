@@ -28,11 +28,11 @@ def table(flow: GranularShear, q: float) -> dict[str, np.ndarray]:
     except NoCriticalWavenumberError:
         pass
     tau = np.array([0.0, 0.01, 0.1, 1.0])
-    for method in ("analytic", "numeric"):
-        c = flow.tdgl(method, q=q)
+    for route in ("analytic", "numeric"):
+        c = flow.tdgl(route, q=q)
         for name in ("sigma_c", "d", "beta", "gamma"):
-            values[f"{method} {name}"] = getattr(c, name)
-        values[f"{method} d1"], values[f"{method} d2"] = c.d1(tau), c.d2(tau)
+            values[f"{route} {name}"] = getattr(c, name)
+        values[f"{route} d1"], values[f"{route} d2"] = c.d1(tau), c.d2(tau)
     return values
 
 

@@ -19,11 +19,11 @@ eps_values = st.floats(1e-3, 0.05)
 @given(e=e_values, nu0=st.floats(0.01, 0.69), eps=eps_values, q=st.floats(1e-3, 0.5))
 def test_outputs_finite_and_normalised(e, nu0, eps, q):
     f = GranularShear(e=e, nu0=nu0, eps=eps)
-    for method in ("analytic", "numeric"):
-        v = f.eigenvectors(q, method)
+    for route in ("analytic", "numeric"):
+        v = f.eigenvectors(q, route)
         assert np.all(np.isfinite(v.right)) and np.all(np.isfinite(v.left))
         assert np.isclose(v.left @ v.right, 1.0, rtol=1e-10)
-        a = f.amplitude(method, q)
+        a = f.amplitude(route, q)
         assert all(np.isfinite(x) for x in (a.sigma_c, a.d, a.beta, a.gamma))
     assert np.isfinite(f.growth_rate(q, "reduced"))
 
@@ -71,7 +71,7 @@ def test_bad_wavenumbers(paper_flow):
             paper_flow.growth_rate(bad)
     with pytest.raises(ValueError, match="qx"):
         paper_flow.nonlayering(1.0, 0.0)
-    with pytest.raises(ValueError, match="method"):
+    with pytest.raises(ValueError, match="route"):
         paper_flow.growth_rate(0.05, "lapack")
     with pytest.raises(ValueError, match="g = 'carnahan'"):
         GranularShear(e=0.9, nu0=0.4, eps=0.01, g="carnahan")
