@@ -19,7 +19,7 @@ independent linearisation :mod:`coefficients.hydrodynamics`, the direct simulati
   3θ0^{1/2}X0, c2 = 2p0 − 2ε²θ0 Y0 with X = χ0*/ν = X0 + X1ν̂ + …, Y0 = χ1*(ν0)/ν0 (for the
   paper's χ these are the printed c1, c2, c3: tested).
 
-The dissipation prefactor D_χ (ε² or 1 − e²) is :func:`coefficients.hydrodynamics.
+The dissipation prefactor D_χ (ε² or 1 − e²) is :func:`coefficients.dissipation.
 dissipation_prefactor`'s; :meth:`Closure.cooling` is χ per unit of it.
 """
 

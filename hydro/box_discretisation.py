@@ -26,7 +26,7 @@ from functools import cached_property
 import numpy as np
 
 from coefficients import GranularShear
-from coefficients.hydrodynamics import DISSIPATIONS, base_temperature, dissipation_prefactor
+from coefficients.dissipation import DISSIPATIONS, base_temperature, dissipation_prefactor
 from foundation.checks import integer_at_least, real_scalar
 from foundation.jets import Jet
 from foundation.memory import check_memory, memory_limit

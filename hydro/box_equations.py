@@ -51,7 +51,7 @@ class BoxFlux:
     Args:
         e: restitution coefficient (Table tab:subfunctions).
         eps: shear rate ε.
-        chi_prefactor: D_χ of eq:chi (ε² or 1 − e², :func:`coefficients.hydrodynamics.
+        chi_prefactor: D_χ of eq:chi (ε² or 1 − e², :func:`coefficients.dissipation.
             dissipation_prefactor`).
         closure: g(ν), transport functions and dissipation (:class:`Closure`).
     """

@@ -19,7 +19,7 @@ The −εn in the m-equation is what is left of the advection of the base moment
 and mean n are conserved exactly by the discretisation (∂_y of a periodic field has zero
 mean), and with mean n = 0 so is mean m. D_χ is ε² (``"paper"``, the hydrodynamic limit
 1 − e² = ε² of eq:theta0) or 1 − e² (``"literal"``),
-:func:`coefficients.hydrodynamics.dissipation_prefactor`.
+:func:`coefficients.dissipation.dissipation_prefactor`.
 
 Every function is written with ``+ − × ÷ **`` and :meth:`PeriodicGrid.derivative`, so it
 evaluates on real arrays (the simulation), complex arrays (complex-step Jacobian) and

@@ -18,8 +18,8 @@ from functools import cached_property
 import numpy as np
 
 from coefficients import GranularShear
+from coefficients.dissipation import DISSIPATIONS, base_temperature, dissipation_prefactor
 from coefficients.domain import check_wavenumber
-from coefficients.hydrodynamics import DISSIPATIONS, base_temperature, dissipation_prefactor
 from foundation.checks import integer_at_least
 from foundation.memory import check_memory, memory_limit
 

@@ -1,4 +1,5 @@
-"""Self-checks of the independent numerical linearisation in coefficients/hydrodynamics.py.
+"""Self-checks of the independent numerical linearisation in coefficients/hydrodynamics.py
+(and of the point equations of coefficients/field_equations.py it linearises).
 
 None of these tests uses the paper's printed matrices (eq:L0–eq:L2, M1, M2): they check the
 base state, the structure and reality of 𝓛, the numerical differentiation, the assembly of
@@ -13,8 +14,8 @@ from functools import partial
 import numpy as np
 import pytest
 
-from coefficients import Closure, hydrodynamics
-from coefficients.hydrodynamics import transport_with_derivatives
+from coefficients import Closure, dissipation, field_equations, hydrodynamics
+from coefficients.field_equations import transport_with_derivatives
 from coefficients.transport import g_henderson, g_scaled_particle
 
 # These are checks of the literal model (χ ∝ 1 − e², e and ε independent), which the module was
@@ -22,12 +23,12 @@ from coefficients.transport import g_henderson, g_scaled_particle
 base_temperature, constitutive, jacobian_blocks, linearized_operator, rhs, uniform_shear_state = (
     partial(f, dissipation="literal")
     for f in (
-        hydrodynamics.base_temperature,
-        hydrodynamics.constitutive,
+        dissipation.base_temperature,
+        field_equations.constitutive,
         hydrodynamics.jacobian_blocks,
         hydrodynamics.linearized_operator,
-        hydrodynamics.rhs,
-        hydrodynamics.uniform_shear_state,
+        field_equations.rhs,
+        field_equations.uniform_shear_state,
     )
 )
 sound_speed_squared = partial(hydrodynamics.sound_speed_squared, dissipation="literal")

@@ -6,12 +6,9 @@ import numpy as np
 import pytest
 
 from coefficients import GranularShear
-from coefficients.hydrodynamics import (
-    base_temperature,
-    linearized_operator,
-    rhs,
-    transport_with_derivatives,
-)
+from coefficients.dissipation import base_temperature
+from coefficients.field_equations import rhs, transport_with_derivatives
+from coefficients.hydrodynamics import linearized_operator
 from hydro import LayeringDNS
 
 PAPER = {"e": 0.99, "eps": 0.01}
@@ -106,7 +103,7 @@ def _smooth_state(dns: LayeringDNS, size: float) -> np.ndarray:
 
 
 def test_nonlinear_rhs_matches_the_independent_pointwise_rhs():
-    """Flux form (this package) vs the dual-number rhs of coefficients.hydrodynamics, at a
+    """Flux form (this package) vs the dual-number rhs of coefficients.field_equations, at a
     finite-amplitude state, with spectral derivatives of the primitive fields fed to the latter.
     """
     flow = GranularShear(nu0=0.4, **PAPER)
