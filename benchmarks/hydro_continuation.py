@@ -34,8 +34,9 @@ import numpy as np  # noqa: E402
 from benchmarks.report import machine, output_dir  # noqa: E402
 from coefficients import GranularShear  # noqa: E402
 from continuation import Continuation  # noqa: E402
-from granular_tdgl.hydro_diagram import Request, compute  # noqa: E402
-from granular_tdgl.hydro_diagram_plot import plot_diagram  # noqa: E402
+from granular_tdgl.compare.diagram import compute  # noqa: E402
+from granular_tdgl.compare.diagram_plot import plot_diagram  # noqa: E402
+from granular_tdgl.compare.diagram_request import Request  # noqa: E402
 from hydro import LayeringDNS  # noqa: E402
 from hydro.branches import LayerBranch  # noqa: E402
 from hydro.steady import Setting, SteadyLayers, summarize  # noqa: E402

@@ -105,7 +105,7 @@ def _coefficients(args: argparse.Namespace) -> int:
         " (closed form)"
     )
     print(f"(qx of the non-layering mode = q = {q:.6g}; see docs/errata.md)")
-    from .hydro_truth import point_line
+    from .compare.verdict import point_line
 
     print(point_line(flow, q))
     return 0
@@ -286,7 +286,7 @@ def _bifurcation(args: argparse.Namespace) -> int:
     plot_sweep(result, png)
     print(report.summary(result))
     if not generic:
-        from .hydro_truth import sweep_line
+        from .compare.verdict import sweep_line
 
         x = np.asarray(values[swept[0]])
         print(sweep_line(swept[0], x[np.asarray(result.unstable)], fixed, closure))
@@ -363,7 +363,7 @@ def _hydro_range(
 
 
 def _hydro_bifurcation(args: argparse.Namespace, closure: Any) -> int:
-    """``bifurcation --model hydro`` (:mod:`granular_tdgl.hydro_diagram`)."""
+    """``bifurcation --model hydro`` (:mod:`granular_tdgl.compare.diagram`)."""
     if args.sigma is not None or args.beta is not None or args.gamma is not None:
         msg = "--sigma, --beta and --gamma belong to the generic TDGL model, not --model hydro"
         raise ValueError(msg)
@@ -384,7 +384,8 @@ def _hydro_bifurcation(args: argparse.Namespace, closure: Any) -> int:
         if not modes or any(m < 1 or 8 * m > points for m in modes):
             msg = f"--modes {args.modes!r}: a comma list of integers m with 1 <= m <= points/8"
             raise ValueError(msg)
-    from .hydro_diagram import main, request_from
+    from .compare.diagram import main
+    from .compare.diagram_request import request_from
 
     _interrupts_raise()
     request = request_from(values, points, modes, closure)
@@ -701,8 +702,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _hydro_check(args: argparse.Namespace) -> int:
-    """``granular-tdgl hydro-check`` (:mod:`granular_tdgl.hydro_check`)."""
-    from .hydro_check import main as hydro_check
+    """``granular-tdgl hydro-check`` (:mod:`granular_tdgl.compare.check`)."""
+    from .compare.check import main as hydro_check
 
     _interrupts_raise()
     return hydro_check(args)

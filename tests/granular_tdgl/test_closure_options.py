@@ -9,7 +9,7 @@ import pytest
 
 from coefficients import Closure, GranularShear, garzo_dufty
 from granular_tdgl import cli
-from granular_tdgl.hydro_diagram import request_from
+from granular_tdgl.compare.diagram_request import request_from
 from granular_tdgl.scene import SceneError, parameter_point, scene_from_dict
 from granular_tdgl.sweep_schema import SweepError, sweep_from_dict
 

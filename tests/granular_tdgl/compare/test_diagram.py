@@ -1,5 +1,5 @@
 """``granular-tdgl bifurcation --model hydro``: the table, the figure, the summary, bad input and
-Ctrl-C (granular_tdgl.hydro_diagram)."""
+Ctrl-C (granular_tdgl.compare.diagram)."""
 
 from __future__ import annotations
 

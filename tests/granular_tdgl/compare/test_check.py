@@ -1,4 +1,4 @@
-"""The hydro-check command (granular_tdgl/hydro_check.py) and its uniform-TDGL integrator."""
+"""The hydro-check command (granular_tdgl/compare/check.py) and its uniform-TDGL integrator."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 from coefficients import GranularShear
 from granular_tdgl.cli import build_parser
-from granular_tdgl.hydro_check import main, uniform_tdgl
+from granular_tdgl.compare.check import main, uniform_tdgl
 
 
 def test_cubic_blow_up_time_is_the_closed_form():

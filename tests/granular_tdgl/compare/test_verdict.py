@@ -1,5 +1,5 @@
 """Every granular summary states what the hydrodynamics says beside the paper
-(granular_tdgl.hydro_truth): coefficients, bifurcation (both models) and run."""
+(granular_tdgl.compare.verdict): coefficients, bifurcation (both models) and run."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import pytest
 
 from coefficients import GranularShear
 from granular_tdgl.cli import main
-from granular_tdgl.hydro_truth import point_line, sweep_line
+from granular_tdgl.compare.verdict import point_line, sweep_line
 from hydro import tdgl_coefficients
 
 

@@ -1,4 +1,5 @@
-"""The figure of ``granular-tdgl bifurcation --model hydro`` (:mod:`granular_tdgl.hydro_diagram`).
+"""The figure of ``granular-tdgl bifurcation --model hydro``
+(:mod:`granular_tdgl.compare.diagram`).
 
 Two panels against the continued parameter: the amplitude |Ā| of the box mode (TDGL units,
 eq:A_bar) and the extrema ν_max, ν_min of the area fraction. Hydrodynamic branches in black
@@ -20,7 +21,7 @@ from coefficients.radial import NU_HEXAGONAL
 from hydro.steady import PARAMETERS
 from tdgl.analysis import figures
 
-from .hydro_diagram import FIXED, Diagram
+from .diagram_request import FIXED, Diagram
 
 MODELS = {
     "hydro": ("hydrodynamics", "black"),

@@ -8,7 +8,9 @@ same box mode (the Landau equation dĀ/dτ = σĀ + βĀ|Ā|² + εγĀ|Ā|⁴ a
 with ∂_ζ = 0) with the paper's coefficients (Table tab:TDGL_constants, ``tdgl-paper``) and with
 the hydrodynamics' own reduction (:func:`hydro.tdgl_coefficients`, ``tdgl-dns``). Rows are
 written to ``diagram.csv`` as they are computed (Ctrl-C keeps them and draws the figure of what
-was computed); the figure is :mod:`granular_tdgl.hydro_diagram_plot`.
+was computed). The request and the diagram are :mod:`granular_tdgl.compare.diagram_request`,
+the summary :mod:`granular_tdgl.compare.diagram_summary`, the figure
+:mod:`granular_tdgl.compare.diagram_plot`.
 """
 
 from __future__ import annotations
@@ -17,101 +19,20 @@ import csv
 import math
 import sys
 from collections.abc import Iterator
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 from scipy.optimize import brentq
 
-from coefficients import Closure, GranularShear
+from coefficients import GranularShear
 from hydro import LayeringDNS, normal_form
 from hydro.branches import LayerBranch, SteadyPoint, onsets
 from hydro.steady import PARAMETERS, Setting
 from tdgl.analysis.steady import steady_states
 
-from .reconstruct import Carrier
-
-FIXED = ("e", "nu0", "eps", "box")
-"""The setting's parameters, one of which is continued."""
-MODES_MAX = 4
-"""Box modes tried by default (those with an onset in the range are followed)."""
-SAMPLES = 61
-"""Parameter values at which the uniform state and the TDGL branches are evaluated."""
-COEFFICIENTS = ("sigma_c", "beta", "gamma")
-"""The Landau coefficients of the paper's route (σ, β̄, γ̄; the quintic term is εγ̄Ā|Ā|⁴); the
-reduced route's are the DNS's growth rate and :func:`hydro.normal_form`'s β, γ (the ones
-:func:`hydro.tdgl_coefficients` returns, without its d)."""
-
-
-@dataclass(frozen=True)
-class Request:
-    """What the command was asked for.
-
-    Args:
-        parameter: the continued parameter (one of :data:`hydro.steady.PARAMETERS`).
-        bounds: its range.
-        setting: the setting with the other parameters (its value of ``parameter`` is the
-            range's midpoint, replaced along the branch).
-        modes: the box modes to follow (None: those with an onset in the range).
-        samples: parameter values of the uniform and TDGL branches.
-    """
-
-    parameter: str
-    bounds: tuple[float, float]
-    setting: Setting
-    modes: tuple[int, ...] | None = None
-    samples: int = SAMPLES
-
-    def columns(self) -> list[str]:
-        """The CSV columns: the continued parameter first, the fixed ones at the end."""
-        fixed = [name for name in FIXED if name != self.parameter]
-        return [
-            "model",
-            "branch",
-            "mode",
-            self.parameter,
-            "amplitude",
-            "nu_max",
-            "nu_min",
-            "theta_min",
-            "shear_min",
-            "shear_max",
-            "stable",
-            "leading_eigenvalue",
-            "event",
-            "outside_closure",
-            *fixed,
-            "points",
-        ]
-
-
-@dataclass
-class Diagram:
-    """What was computed, for the summary and the figure.
-
-    Attributes:
-        request: the request.
-        rows: every CSV row, as dicts, in the order written.
-        messages: per hydrodynamic branch, why its continuation ended.
-        stats: per hydrodynamic branch, its continuation statistics.
-        onsets: per hydrodynamic branch, its :class:`hydro.branches.Onset`.
-        interrupted: Ctrl-C ended the computation.
-    """
-
-    request: Request
-    rows: list[dict] = field(default_factory=list)
-    messages: dict[str, str] = field(default_factory=dict)
-    stats: dict[str, object] = field(default_factory=dict)
-    onsets: dict[str, object] = field(default_factory=dict)
-    interrupted: bool = False
-
-    def of(self, model: str, branch: str | None = None) -> list[dict]:
-        """The rows of one model (and branch)."""
-        return [
-            r
-            for r in self.rows
-            if r["model"] == model and (branch is None or r["branch"] == branch)
-        ]
+from ..reconstruct import Carrier
+from .diagram_request import COEFFICIENTS, FIXED, MODES_MAX, Diagram, Request
+from .diagram_summary import summary
 
 
 def modes_to_follow(request: Request) -> list[tuple[int, float]]:
@@ -354,149 +275,14 @@ def _cell(value: object) -> object:
     return value
 
 
-# --- the summary ------------------------------------------------------------------------------
-def _events(rows: list[dict], kind: str) -> list[dict]:
-    return [r for r in rows if r["event"] == kind]
-
-
-def summary(diagram: Diagram) -> str:
-    """The report: per branch its onset, direction, folds, hysteresis and end; then one line
-    for each TDGL (paper's, reduced) on the same box modes."""
-    req = diagram.request
-    p, symbol = req.parameter, PARAMETERS[req.parameter]
-    s = req.setting
-    fixed = ", ".join(
-        f"{PARAMETERS[n]} = {getattr(s, n):.6g}" for n in FIXED if n not in (p, "box")
-    )
-    box = f"box L = {s.box:.6g} particle diameters" if p != "box" else "box length L continued"
-    lines = [
-        f"hydrodynamic bifurcation diagram (eqs. hy1-hy4, layering geometry, N = {s.points}): "
-        f"{fixed}, {box}; {symbol} in [{req.bounds[0]:g}, {req.bounds[1]:g}]; closure: "
-        f"{s.closure.label}"
-    ]
-    branches = sorted({r["branch"] for r in diagram.of("hydro")} - {"uniform"})
-    if not branches:
-        lines.append(
-            f"  the uniform state changes stability to no box mode m ≤ {MODES_MAX} in this "
-            "range: no layered branch bifurcates here"
-        )
-    for name in branches:
-        rows = diagram.of("hydro", name)
-        line = _branch_line(rows, name, symbol, diagram.onsets.get(name), s.closure)
-        message = diagram.messages.get(name)
-        lines.append(f"  {line}" + (f" ({message})" if message else ""))
-    lines.append(
-        "  stability is in the layering geometry (perturbations along y only); "
-        f"outside_closure: ν_max > {s.closure.nu_max:.4g}, beyond the range of g(ν) "
-        f"({s.closure.g_name})"
-    )
-    for model, words in (("tdgl-paper", "paper's TDGL (Table 2's σ, β̄, γ̄)"),
-                         ("tdgl-dns", "reduced TDGL (the hydrodynamics' σ, β, γ)")):  # fmt: skip
-        lines.append(_tdgl_line(diagram, model, words, symbol))
-    if diagram.interrupted:
-        lines.append("interrupted (Ctrl-C): the table and figure hold the points computed so far")
-    return "\n".join(lines)
-
-
-def _branch_line(
-    rows: list[dict], name: str, symbol: str, onset_point: object, closure: Closure
-) -> str:
-    onset = _events(rows, "onset")
-    folds = _events(rows, "fold")
-    parts = []
-    p_col = next(k for k in rows[0] if k not in ("model", "branch", "mode"))
-    first = next((r for r in rows if not r["event"]), None)
-    if onset and first is not None and onset_point is not None:
-        p_c = onset[0][p_col]
-        below = first[p_col] < p_c
-        # subcritical: the branch lies where the uniform state is stable to its mode
-        kind = "subcritical" if below == (onset_point.slope > 0) else "supercritical"
-        side = "below" if below else "above"
-        parts.append(f"onset {symbol} = {p_c:.6g}, {kind} (the branch starts {side} it)")
-    for fold in folds:
-        parts.append(f"fold {symbol} = {fold[p_col]:.6g} (|Ā| = {fold['amplitude']:.4g})")
-    if onset and folds:
-        low, high = sorted([folds[0][p_col], onset[0][p_col]])
-        parts.append(f"hysteresis {low:.6g} < {symbol} < {high:.6g}")
-    for kind in ("branch_point", "hopf"):
-        for r in _events(rows, kind):
-            parts.append(f"{kind.replace('_', ' ')} {symbol} = {r[p_col]:.6g}")
-    end = rows[-1]
-    stable = "stable" if end["stable"] == "true" else "unstable"
-    parts.append(
-        f"last point {symbol} = {end[p_col]:.6g}: |Ā| = {end['amplitude']:.4g}, "
-        f"ν_max = {end['nu_max']:.4g}, ν_min = {end['nu_min']:.4g}, {stable}"
-    )
-    outside = [r[p_col] for r in rows if r["outside_closure"] == "true"]
-    if outside:
-        parts.append(
-            f"ν_max > {closure.nu_max:.4g} (outside g's range) from {symbol} = {outside[0]:.6g} on"
-        )
-    return f"{name} layers: " + "; ".join(parts)
-
-
-def _tdgl_line(diagram: Diagram, model: str, words: str, symbol: str) -> str:
-    rows = diagram.of(model)
-    p_col = diagram.request.parameter
-    parts = []
-    for m in sorted({r["mode"] for r in rows}):
-        of_m = [r for r in rows if r["mode"] == m]
-        stable = [r[p_col] for r in of_m if r["stable"] == "true"]
-        values = [r[p_col] for r in of_m]
-        text = (
-            f"m={m}: steady |Ā| ≤ {max(r['amplitude'] for r in of_m):.4g} for {symbol} in "
-            f"[{min(values):.6g}, {max(values):.6g}], "
-        )
-        if stable:
-            text += f"stable for {symbol} in [{min(stable):.6g}, {max(stable):.6g}]"
-        else:
-            text += "all unstable: above them the amplitude blows up"
-        parts.append(text)
-    if not parts:
-        return f"{words}: no finite steady amplitude for any followed box mode in this range"
-    return f"{words}: " + "; ".join(parts)
-
-
-# --- the command ------------------------------------------------------------------------------
-def request_from(
-    values: dict[str, object],
-    points: int,
-    modes: tuple[int, ...] | None,
-    closure: Closure | None = None,
-) -> Request:
-    """The :class:`Request` of parsed options: exactly one of e, nu0, eps, box is a range
-    (low, high, samples); the others are numbers; the closure (default the paper's)."""
-    closure = Closure() if closure is None else closure
-    ranges = [n for n in FIXED if isinstance(values[n], tuple)]
-    if len(ranges) != 1:
-        got = ", ".join(f"--{n}" for n in ranges) or "none"
-        msg = (
-            "with --model hydro exactly one of --nu0, --e, --eps, --box must be a range "
-            f"START:STOP (got {got})"
-        )
-        raise ValueError(msg)
-    parameter = ranges[0]
-    low, high, samples = values[parameter]
-    middle = {n: values[n] for n in FIXED if n != parameter}
-    setting = Setting(
-        **middle,
-        **{parameter: 0.5 * (low + high)},
-        points=points,
-        mode=1,
-        g=closure.g_name,
-        transport=closure.transport,
-    )
-    return Request(parameter, (low, high), setting, modes, samples)
-
-
 def main(request: Request, png: Path, table: Path, *, progress: bool = True) -> int:
     """Compute, write ``table`` row by row and ``png`` at the end, print the summary.
 
     Returns:
         0, or 130 if Ctrl-C ended the computation (the files hold what was computed).
     """
-    from .hydro_diagram_plot import plot_diagram
-    from .lock import output_lock
+    from ..lock import output_lock
+    from .diagram_plot import plot_diagram
 
     with output_lock(png.parent):
         write, close = write_rows(table, request.columns())

@@ -45,10 +45,10 @@ from hydro import (
 from hydro.fit import MIN_SAMPLES
 from hydro.integrate import run_memory
 
-from .closure_args import closure_from
-from .lock import output_lock
-from .reconstruct import Carrier
-from .scene import Stop
+from ..closure_args import closure_from
+from ..lock import output_lock
+from ..reconstruct import Carrier
+from ..scene import Stop
 
 OUTPUTS = ("table.md", "amplitude.png", "growth.png", "profiles.png")
 """The files a check writes into ``--out``."""
