@@ -6,7 +6,8 @@ before any work) → ``problem`` (coefficients, equation, grid, initial state, s
 ``run`` (segments, frames, resume) with ``runfile`` (the one owner of ``run.h5``) and ``lock``
 (one writer per directory) → ``reconstruct`` (ν(x, y) from Ā) and ``plots``; ``sweep_schema``,
 ``sweep_point``, ``sweep_table``, ``sweep_plot``, ``sweep`` (runs over parameters and seeds on
-dask.distributed, docs/sweeps.md); ``hydro_check`` (the TDGL held against :mod:`hydro`);
-``cli`` and ``console`` (the ``granular-tdgl`` command). Imports :mod:`tdgl.core`,
-:mod:`tdgl.analysis`, :mod:`hydro` and :mod:`coefficients`, never the reverse.
+dask.distributed, docs/sweeps.md); ``compare`` (the TDGL held against :mod:`hydro`);
+``cli``, ``console``, ``startup`` and ``commands`` (the ``granular-tdgl`` command, one module
+per sub-command). Imports :mod:`tdgl.core`, :mod:`tdgl.analysis`, :mod:`hydro` and
+:mod:`coefficients`, never the reverse.
 """

@@ -1,4 +1,4 @@
-"""The ``granular-tdgl bifurcation`` command (granular_tdgl.cli._bifurcation) on the analysis
+"""The ``granular-tdgl bifurcation`` command (granular_tdgl.commands.bifurcation) on the analysis
 layer."""
 
 from __future__ import annotations

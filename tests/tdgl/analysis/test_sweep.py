@@ -98,11 +98,11 @@ def _imported_top_level_names(source: str) -> set[str]:
 
 
 def test_modules_and_handler_do_not_import_pde():
-    from granular_tdgl import cli
+    from granular_tdgl.commands import bifurcation
 
     for source in (
         *(inspect.getsource(m) for m in (sweeps, roots, table, report, plot)),
-        inspect.getsource(cli._bifurcation),
+        inspect.getsource(bifurcation),
     ):
         assert "pde" not in _imported_top_level_names(textwrap.dedent(source))
 

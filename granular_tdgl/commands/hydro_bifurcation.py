@@ -1,0 +1,108 @@
+"""``granular-tdgl bifurcation --model hydro``: its options and their checks; the diagram is
+:mod:`granular_tdgl.compare.diagram`."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from ..closure_args import closure_from
+from ..startup import interrupts_raise
+from .diagram_outputs import diagram_outputs
+
+
+def add_options(parser: argparse.ArgumentParser) -> None:
+    """``--box``, ``--points`` and ``--modes``, the options of ``--model hydro`` alone."""
+    parser.add_argument(
+        "--box",
+        default=None,
+        help="--model hydro: the box length L in particle diameters (a number, or START:STOP)",
+    )
+    parser.add_argument(
+        "--points",
+        type=int,
+        default=None,
+        help="--model hydro: grid points of the hydrodynamics (even, default 64)",
+    )
+    parser.add_argument(
+        "--modes",
+        default=None,
+        help="--model hydro: the box modes m (m layers) to follow, e.g. 1,2 (default: every "
+        "m <= 4 whose onset lies in the range)",
+    )
+
+
+def hydro_range(name: str, text: str | None, default: float | None, closure: Any) -> float | tuple:
+    """A number, or START:STOP[:COUNT] as (start, stop, count); ValueError naming --name."""
+    if text is None:
+        if default is None:
+            msg = (
+                f"--{name} is required with --model hydro: the box length in particle "
+                "diameters (e.g. --box 10732.5, one critical wavelength at nu0 = 0.4, "
+                "e = 0.99, eps = 0.01)"
+            )
+            raise ValueError(msg)
+        return default
+    parts = text.split(":")
+    if len(parts) not in (1, 2, 3):
+        msg = f"--{name} {text!r}: give a number or START:STOP (or START:STOP:COUNT)"
+        raise ValueError(msg)
+    try:
+        numbers = [float(p) for p in parts[:2]]
+    except ValueError:
+        msg = f"--{name} {text!r}: expected a number or START:STOP of numbers"
+        raise ValueError(msg) from None
+    domain = closure.interval(name) if name in ("e", "nu0", "eps") else None
+    for v in numbers:
+        ok = bool(domain.contains(v)) if domain is not None else (v > 2.0 and v < float("inf"))
+        if not ok:
+            where = str(domain) if domain is not None else "(2, inf) particle diameters"
+            msg = f"--{name} {text!r}: {v:g} is out of range ({name} must lie in {where})"
+            raise ValueError(msg)
+    if len(parts) == 1:
+        return numbers[0]
+    if not numbers[0] < numbers[1]:
+        msg = f"--{name} {text!r}: START must be < STOP"
+        raise ValueError(msg)
+    count = 61
+    if len(parts) == 3:
+        try:
+            count = int(parts[2])
+        except ValueError:
+            count = 0
+        if not 2 <= count <= 10_000:
+            msg = f"--{name} {text!r}: COUNT (samples of the TDGL curves) must be in [2, 10000]"
+            raise ValueError(msg)
+    return (numbers[0], numbers[1], count)
+
+
+def main(args: argparse.Namespace) -> int:
+    """Check the options, then compute, write and summarise the diagram (0, 130 on Ctrl-C)."""
+    closure = closure_from(args)
+    if args.sigma is not None or args.beta is not None or args.gamma is not None:
+        msg = "--sigma, --beta and --gamma belong to the generic TDGL model, not --model hydro"
+        raise ValueError(msg)
+    values = {
+        name: hydro_range(name, getattr(args, name), default, closure)
+        for name, default in (("nu0", 0.4), ("e", 0.99), ("eps", 0.01), ("box", None))
+    }
+    points = 64 if args.points is None else args.points
+    if points < 8 or points % 2 or points > 1024:
+        msg = f"--points {points}: must be an even integer in [8, 1024]"
+        raise ValueError(msg)
+    modes = None
+    if args.modes is not None:
+        try:
+            modes = tuple(int(m) for m in args.modes.split(","))
+        except ValueError:
+            modes = ()
+        if not modes or any(m < 1 or 8 * m > points for m in modes):
+            msg = f"--modes {args.modes!r}: a comma list of integers m with 1 <= m <= points/8"
+            raise ValueError(msg)
+    from ..compare.diagram import main as diagram
+    from ..compare.diagram_request import request_from
+
+    interrupts_raise()
+    request = request_from(values, points, modes, closure)
+    png, csv = diagram_outputs(args)
+    return diagram(request, png, csv, progress=not args.no_progress)
