@@ -5,7 +5,8 @@ The parser is built from the command modules of :mod:`granular_tdgl.commands`; e
 imports only what it needs: ``coefficients`` touches neither py-pde nor numba;
 ``bifurcation`` needs only the coefficients and the analysis layer (matplotlib, no py-pde);
 ``run`` runs a scene (docs/scenes.md). Every error ends in one line on stderr and exit code 2
-(130 for Ctrl-C); no traceback reaches the user unless GRANULAR_TDGL_DEBUG=1 is set.
+(130 for Ctrl-C); no traceback reaches the user unless GRANULAR_TDGL_DEBUG=1 is set. An old
+spelling of an option or value works and prints one line, ``granular-tdgl: notice: …``.
 """
 
 from __future__ import annotations
@@ -18,7 +19,10 @@ import os
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Sequence
+
+from foundation.renames import RenamedWarning, one_line_notices
 
 from .commands import bifurcation, coefficients, hydro_check, run, sweep
 
@@ -61,7 +65,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
         command = f"granular-tdgl {args.command}"
-        return args.run(args)
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", RenamedWarning)  # every run names its old spellings
+            with one_line_notices("granular-tdgl"):
+                return args.run(args)
     except KeyboardInterrupt:
         print(f"{command}: interrupted (Ctrl-C)", file=sys.stderr)
         return 130

@@ -79,7 +79,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     add_route_option(
         bif,
         help="--model tdgl, granular: the coefficient route, analytic (Table 2's closed forms, "
-        "default), numeric (the paper's definitions, LAPACK) or dns (the "
+        "default), numeric (the paper's definitions, LAPACK) or hydro-reduction (the "
         "hydrodynamics' own reduction, tens of ms per point)",
     )
     closure_options(bif)
@@ -146,7 +146,7 @@ def main(args: argparse.Namespace) -> int:
     closure = closure_from(args)
     route = route_text(args)
     if args.sigma is not None and route is not None:
-        msg = "--method (the granular coefficient route) does not apply to the generic --sigma"
+        msg = "--route (the granular coefficient route) does not apply to the generic --sigma"
         raise ValueError(msg)
     if args.box is not None or args.points is not None or args.modes is not None:
         msg = "--box, --points and --modes belong to --model hydro"
@@ -195,11 +195,11 @@ def main(args: argparse.Namespace) -> int:
         fixed = {n: float(v) for n, v in values.items() if n != swept[0]}
         routes = parse_routes(route or "analytic")
         if len(routes) != 1:
-            msg = f"--method {route!r}: a sweep takes one route, not a list"
+            msg = f"--route {route!r}: a sweep takes one route, not a list"
             raise ValueError(msg)
         method = (
             hydro_reduction_route(not args.no_progress, closure)
-            if routes[0] == "dns"
+            if routes[0] == "hydro-reduction"
             else routes[0]
         )
         result = sweep.granular_sweep(

@@ -8,7 +8,7 @@ from typing import Any
 
 WIDTH = 36
 """Width of the label column."""
-TITLES = {"analytic": "closed form", "numeric": "LAPACK route", "dns": "hydrodynamics"}
+TITLES = {"analytic": "closed form", "numeric": "LAPACK route", "hydro-reduction": "hydrodynamics"}
 """Column titles of the routes (:data:`granular_tdgl.commands.routes.ROUTES`)."""
 TAYLOR = ("g0", "p0", "dp0", "xi0", "eta0", "deta0", "kappa0", "lambda0")
 """The Taylor coefficients of the base state, listed under θ0."""
@@ -65,7 +65,7 @@ def route_table(routes: dict[str, Any]) -> list[str]:
     for label, fn in (("d1_bar", "d1"), ("d2_bar", "d2")):
         for i, ti in enumerate(tau):
             cells = [
-                f" {'—':>14}" if m == "dns" else f" {getattr(c, fn)(tau)[i]:>14.6e}"
+                f" {'—':>14}" if m == "hydro-reduction" else f" {getattr(c, fn)(tau)[i]:>14.6e}"
                 for m, c in routes.items()
             ]
             table.append(f"{label + f'(tau={ti:g})':<{WIDTH}}" + "".join(cells))

@@ -1,7 +1,7 @@
 """``granular-tdgl coefficients``: the coefficient table of one parameter point.
 
 Touches neither py-pde nor numba: the theory (:mod:`coefficients`), the sign check of d̄1
-(:mod:`tdgl.core.wellposedness`) and, for the route ``dns`` and the verdict line,
+(:mod:`tdgl.core.wellposedness`) and, for the route ``hydro-reduction`` and the verdict line,
 :mod:`hydro`.
 """
 
@@ -14,7 +14,7 @@ from .coefficient_table import format_rows, point_rows, route_table
 from .routes import add_route_option, coefficients_at, parse_routes, route_text
 
 DEFAULT_ROUTES = "analytic,numeric"
-"""The routes tabulated without ``--method``."""
+"""The routes tabulated without ``--route``."""
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -51,8 +51,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     add_route_option(
         coeff,
         help="the coefficient routes to tabulate, comma-separated: analytic (Table 2's closed "
-        "forms), numeric (the paper's definitions with LAPACK eigenvectors), dns (the "
-        "hydrodynamics' own reduction, docs/hydro.md); default analytic,numeric",
+        "forms), numeric (the paper's definitions with LAPACK eigenvectors), hydro-reduction "
+        "(the hydrodynamics' own reduction, docs/hydro.md); default analytic,numeric",
     )
     closure_options(coeff)
     coeff.add_argument(

@@ -16,7 +16,7 @@ from granular_tdgl.sweep_schema import SweepError, sweep_from_dict
 
 def test_coefficients_names_the_closure_and_uses_it(capsys):
     args = ["coefficients", "--g", "luding", "--transport", "garzo-dufty", "--nu0", "0.8"]
-    assert cli.main([*args, "--method", "analytic"]) == 0
+    assert cli.main([*args, "--route", "analytic"]) == 0
     out = capsys.readouterr().out
     assert "closure                              g = luding, transport = garzo-dufty" in out
     flow = GranularShear(0.99, 0.8, 0.01, g="luding", transport="garzo-dufty")
@@ -26,7 +26,7 @@ def test_coefficients_names_the_closure_and_uses_it(capsys):
     )
     row = "theta0 (eta*/(2 chi0*), Garzo-Dufty, 1-e^2 = eps^2)"
     assert re.search(rf"{re.escape(row)} +{float(gd):.6g}\n", out)
-    assert cli.main(["coefficients", "--method", "analytic"]) == 0
+    assert cli.main(["coefficients", "--route", "analytic"]) == 0
     out = capsys.readouterr().out
     assert "g = henderson, transport = paper" in out
     assert "theta0 (eq:theta0, 1-e^2 = eps^2)" in out

@@ -34,7 +34,7 @@ def test_sweep_line_finds_where_beta_changes_sign():
 
 
 def test_coefficients_command_tabulates_the_hydrodynamic_route(capsys):
-    assert main(["coefficients", "--method", "analytic,dns"]) == 0
+    assert main(["coefficients", "--route", "analytic,hydro-reduction"]) == 0
     out = capsys.readouterr().out
     header = next(line for line in out.splitlines() if line.startswith("TDGL coefficient"))
     assert "closed form" in header and "hydrodynamics" in header and "LAPACK" not in header
@@ -44,16 +44,17 @@ def test_coefficients_command_tabulates_the_hydrodynamic_route(capsys):
     assert "hydrodynamics (its reduction" in out
 
 
-def test_bad_method_is_refused(capsys):
-    assert main(["coefficients", "--method", "paper"]) == 2
-    assert "--method" in capsys.readouterr().err
+def test_bad_route_is_refused(capsys):
+    assert main(["coefficients", "--route", "paper"]) == 2
+    assert "--route" in capsys.readouterr().err
 
 
 def test_bifurcation_with_the_hydrodynamic_route_changes_the_verdict(tmp_path, capsys):
     common = ["bifurcation", "--nu0", "0.45:0.55:3", "--force"]
     assert main([*common, "--out", str(tmp_path / "a")]) == 0
     paper = capsys.readouterr().out
-    assert main([*common, "--method", "dns", "--out", str(tmp_path / "b"), "--no-progress"]) == 0
+    reduced = ["--route", "hydro-reduction", "--out", str(tmp_path / "b"), "--no-progress"]
+    assert main([*common, *reduced]) == 0
     hydro = capsys.readouterr().out
     assert "subcritical-unbounded" in paper and "supercritical" not in paper.split("hydro")[0]
     assert "supercritical" in hydro and "β (hydrodynamic)" in hydro
