@@ -38,7 +38,7 @@ from matplotlib.figure import Figure
 from granular_tdgl import cli as command_line
 from tdgl.analysis import figures
 
-ROOT = Path(__file__).resolve().parents[3]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 GRANULAR = ("e = 0.99", "ν0 = 0.4", "ε = 0.01", "paper's coefficients")
 """What the title of a figure at the paper's point must say."""

@@ -18,7 +18,7 @@ from granular_tdgl import sweep_table
 from granular_tdgl.sweep_point import run_point
 from granular_tdgl.sweep_schema import load_sweep
 
-EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def example() -> ModuleType:
