@@ -2,7 +2,7 @@
 
 :class:`LayeringTDGL` (eq:red_TDGL3_layer, eq:GL5_red) and :class:`HybridTDGL`
 (eq:hybrid_GL3_red, eq:hybrid_GL5_red) are py-pde PDEs; their ``solve`` registers the
-spectral solver under the name "etdrk4".
+spectral solver under the name "spectral" (the old name "etdrk4" works with a notice).
 
 Two layers, each a sub-package that imports only the ones below it (and :mod:`coefficients`,
 :mod:`continuation`, :mod:`foundation`):

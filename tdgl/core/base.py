@@ -17,7 +17,7 @@ from pde import CartesianGrid, PDEBase, ScalarField
 from foundation.checks import complex_scalar
 
 from . import operators
-from .solver import SpectralSolver
+from .solver import ETDRK4Name, SpectralSolver
 from .timespan import check_dt, check_t_range
 
 if TYPE_CHECKING:
@@ -242,7 +242,7 @@ class TDGLBase(PDEBase):
         ``t_range`` finite with end > start, ``dt`` (if given) finite and > 0; a ``dt``
         longer than the span is shortened to the span (py-pde's controller would otherwise
         take no step at all and report success). The linear rate |σ| + |d| k_max² on the grid
-        must be representable. The spectral solver (``"etdrk4"``, registered with py-pde when
+        must be representable. The spectral solver (``"spectral"``, registered with py-pde when
         this module is imported) receives ``t_range`` as ``t_span`` (it decides
         well-posedness and the ξ-term drop time over the whole run); other solvers are
         unaffected.
@@ -256,7 +256,7 @@ class TDGLBase(PDEBase):
         if dt is not None:
             dt = min(check_dt(dt), t_end - t_start)
         self._check_representable(state)
-        ours = solver == SpectralSolver.name or (
+        ours = solver in (SpectralSolver.name, ETDRK4Name.name) or (
             isinstance(solver, type) and issubclass(solver, SpectralSolver)
         )
         if ours:

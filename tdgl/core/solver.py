@@ -1,15 +1,18 @@
-"""The spectral solver as a py-pde solver (name "etdrk4") and a plain entry point :func:`solve`.
+"""The spectral solver as a py-pde solver (name "spectral") and a plain entry point :func:`solve`.
 
-``eq.solve(state, t_range=T, solver="etdrk4", tolerance=1e-8)`` works like py-pde's own
+``eq.solve(state, t_range=T, solver="spectral", tolerance=1e-8)`` works like py-pde's own
 solvers: py-pde's controller drives the stepper between tracker interrupts, so trackers and
 storage behave as usual. The stepper advances the Fourier-space system of the equation with a
-registered scheme (``method``, :mod:`tdgl.core.stepping`; "etdrk4" by default, whence the
-registered name) under the one step-size controller, and updates ``state.data`` in place.
-What the run did is counted in :attr:`SpectralSolver.statistics` (typed) and copied into
-``solver.info`` (py-pde's dictionary, with what was skipped); ``info["dt_next"]`` is the step
-the controller would try next, so a run cut into segments continues with it (pass it as ``dt``
-together with ``adaptive=True``) and takes the steps of one call over the span. Constant d1, d2
-(sampled over the span) are folded into the constant operator once.
+registered scheme (``scheme``, :mod:`tdgl.core.stepping`; "etdrk4" by default) under the one
+step-size controller, and updates ``state.data`` in place. What the run did is counted in
+:attr:`SpectralSolver.statistics` (typed) and copied into ``solver.info`` (py-pde's
+dictionary, with what was skipped); ``info["dt_next"]`` is the step the controller would try
+next, so a run cut into segments continues with it (pass it as ``dt`` together with
+``adaptive=True``) and takes the steps of one call over the span. Constant d1, d2 (sampled
+over the span) are folded into the constant operator once.
+
+The old spellings work with a notice (:func:`foundation.renames.renamed`): the solver name
+"etdrk4" (:class:`ETDRK4Name`, the same solver) and the keyword ``method=``.
 """
 
 from __future__ import annotations
@@ -22,10 +25,13 @@ import numpy as np
 from pde import ScalarField
 from pde.solvers.base import SolverBase
 
+from foundation.renames import renamed
+
 from . import operators, transforms
 from .errors import AmplitudeStop, BlowUpError, IllPosedError
 from .spectral import SpectralProblem, constant_hybrid_coefficients, real_coefficients
-from .stepping import DEFAULT, Controller, StepControl, StepStatistics, scheme
+from .stepping import DEFAULT, Controller, StepControl, StepStatistics
+from .stepping import scheme as scheme_class
 from .stepping.causes import BlowUpCause
 from .timespan import check_t_range
 from .wellposedness import HybridPlan, plan_hybrid
@@ -42,7 +48,7 @@ class SpectralSolver(SolverBase):
     (:class:`~tdgl.LayeringTDGL`, :class:`~tdgl.HybridTDGL`) are supported.
     """
 
-    name = "etdrk4"
+    name = "spectral"
     dt_default = 1e-3
 
     def __init__(
@@ -62,7 +68,8 @@ class SpectralSolver(SolverBase):
         allow_illposed: bool = False,
         max_steps: int = 1_000_000,
         arithmetic: str = "auto",
-        method: str = DEFAULT,
+        scheme: str = DEFAULT,
+        method: str | None = None,
         fft_workers: int = 1,
         t_span: Any = None,
     ):
@@ -89,12 +96,13 @@ class SpectralSolver(SolverBase):
             arithmetic: "auto" steps in real arithmetic (real FFTs, an exactly real result)
                 when every coefficient and the state are real, else complex; "complex"
                 always uses complex FFTs. ``info["arithmetic"]`` says which ran.
-            method: the scheme, a name of :data:`tdgl.core.stepping.SCHEMES`: "etdrk4"
+            scheme: the scheme, a name of :data:`tdgl.core.stepping.SCHEMES`: "etdrk4"
                 (Cox–Matthews, the default), "etd35" (Whalen–Brio–Moloney, fifth order),
                 "dop853" (explicit, adaptive only: an independent integrator of the same
                 system) or "lawson8" (DOP853 with the integrating factor: the fastest where
                 L is mildly stiff); docs/benchmarks.md says where each is faster.
                 ``info["method"]`` says which ran.
+            method: the old spelling of ``scheme`` (a notice; it wins when given).
             fft_workers: threads of the FFTs (1: single-threaded, like py-pde's numba
                 solvers; 2 on a two-core machine: docs/benchmarks.md).
             t_span: the span of the run (passed automatically by ``eq.solve``); without
@@ -102,6 +110,9 @@ class SpectralSolver(SolverBase):
                 rule is off.
         """
         super().__init__(pde, backend=backend)
+        if method is not None:
+            renamed("method=", "scheme=")
+            scheme = method
         for attribute in ("sigma", "d", "beta", "quintic", "check_state"):
             if not hasattr(pde, attribute):
                 msg = f"pde must be a TDGL equation (LayeringTDGL, HybridTDGL), got {pde!r}"
@@ -118,9 +129,9 @@ class SpectralSolver(SolverBase):
         if arithmetic not in ARITHMETIC:
             msg = f"arithmetic must be one of {ARITHMETIC}, got {arithmetic!r}"
             raise ValueError(msg)
-        self.scheme = scheme(method)
+        self.scheme = scheme_class(scheme)
         self.arithmetic = arithmetic
-        self.method = method
+        self.scheme_name = scheme
         self.fft_workers = transforms.check_workers(fft_workers)
         self.adaptive = adaptive
         self.symbols = operators.check_symbol_kind(symbols)
@@ -167,7 +178,7 @@ class SpectralSolver(SolverBase):
             **self.statistics.as_info(),
         )
         if self.scheme.adaptive_only and not adaptive:
-            msg = f"method {self.method!r} is adaptive only: got a fixed step dt = {dt!r}"
+            msg = f"scheme {self.scheme_name!r} is adaptive only: got a fixed step dt = {dt!r}"
             raise ValueError(msg)
         if eq.quintic == 0:
             self.info["skipped"].append("quintic term (εγ = 0)")
@@ -238,7 +249,7 @@ class _Runner:
     def _controller(
         self, plan: HybridPlan, reduced: bool, real: bool, t_start: float, t_end: float
     ) -> tuple[Controller, BlowUpCause]:
-        """The controller of a (reduced or full, real or complex) state, of the ``method``."""
+        """The controller of a (reduced or full, real or complex) state, of the ``scheme``."""
         solver = self.solver
         shape = self.grid.shape[-1:] if reduced else self.grid.shape
         spacing = self.grid.discretization[-1:] if reduced else self.grid.discretization
@@ -286,7 +297,9 @@ class _Runner:
         problem = controller.scheme.problem
         transforms = problem.transforms
         try:
-            u, t, self.dt = controller.advance(u, t_start, t_end, self.dt)
+            controller.start(u, t_start, self.dt)
+            controller.advance(t_end)
+            u, t, self.dt = controller.y, controller.t, controller.dt_next
         except (BlowUpError, AmplitudeStop) as err:
             if getattr(err, "before", None) is not None:
                 t_before, before = err.before
@@ -304,6 +317,16 @@ class _Runner:
         solver.info["dt"] = min(self.dt, t_end - t_start) if solver.control.adaptive else self.dt
         solver.info["dt_next"] = self.dt
         return t
+
+
+class ETDRK4Name(SpectralSolver):
+    """The spectral solver under its old py-pde name "etdrk4" (a notice, then the same)."""
+
+    name = "etdrk4"
+
+    def __init__(self, pde: Any, **options: Any):
+        renamed('solver="etdrk4"', 'solver="spectral"')
+        super().__init__(pde, **options)
 
 
 def plan_span(solver: SpectralSolver, t_start: float, t_end: float) -> tuple[float, float]:
@@ -332,7 +355,7 @@ def solve(
         tolerance: local error tolerance of the adaptive control.
         tracker: py-pde trackers (none by default).
         ret_info: also return the diagnostics dictionary.
-        **options: further :class:`SpectralSolver` options (method, symbols, ...).
+        **options: further :class:`SpectralSolver` options (scheme, symbols, ...).
 
     Returns:
         The final field, and with ``ret_info`` also the diagnostics.

@@ -1,5 +1,9 @@
 """Time integration: one stepper contract, one step-size controller, schemes in a registry.
 
+The controller is the TDGL's :class:`foundation.stepper.Stepper` (the project's contract);
+importing this package registers every scheme in :data:`foundation.stepper.STEPPERS`, run by
+:class:`Controller`.
+
 ``contract`` (what a scheme supplies and the controller guarantees; the registry
 :data:`SCHEMES`, :class:`StepControl`, :class:`StepStatistics`) → ``controller`` (the one
 accept/reject/grow rule, step rounding, bounds, ``max_steps``, collapse) → ``exponential``
@@ -14,12 +18,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from foundation.stepper import register
+
 from ..spectral import SpectralProblem
 from . import dop853, etd35, etdrk4, lawson  # noqa: F401  (register the schemes)
 from .contract import (
     DEFAULT,
     SCHEMES,
-    Advance,
     Scheme,
     StepControl,
     StepStatistics,
@@ -28,6 +33,9 @@ from .contract import (
     scheme_names,
 )
 from .controller import Controller
+
+for _name in SCHEMES:
+    register(_name, Controller)
 
 
 def integrator(
@@ -47,7 +55,6 @@ def integrator(
 __all__ = [
     "DEFAULT",
     "SCHEMES",
-    "Advance",
     "Controller",
     "Scheme",
     "StepControl",

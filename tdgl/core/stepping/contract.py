@@ -31,15 +31,20 @@ A trial step never raises for a bad result: non-finite values show as a non-fini
 amplitude, and the controller rejects or stops. A scheme raises only for its own refusals
 (:class:`~tdgl.IllPosedError` for coefficients met during the run).
 
-*The controller guarantees* (:mod:`tdgl.core.stepping.controller`): ``advance(u, t, t_end, dt)``
-returns an :class:`Advance` with the field at ``t_end`` (reached exactly), ``t_end`` and the
-step it would try next (pass it as ``dt`` of the next call to continue the step sequence);
-accepted steps have a finite amplitude within ``amplitude_bound`` and ``stop_amplitude``; the
-run ends with :class:`~tdgl.AmplitudeStop` past ``stop_amplitude``, with
-:class:`~tdgl.BlowUpError` past ``amplitude_bound``, on non-finite values of an accepted step, on
-a collapse of the step size below ``dt_min`` and after ``max_steps`` steps; what it did is
-counted in a :class:`StepStatistics` (typed: no shared dictionary), which the py-pde adapter
+*The controller guarantees* (:mod:`tdgl.core.stepping.controller`; it is the TDGL's
+:class:`foundation.stepper.Stepper`): after ``start(u, t, dt)``, ``advance(t_end)`` brings the
+field to ``t_end`` (reached exactly), and ``dt_next`` is the step it would try next (pass it as
+``dt`` of the next start to continue the step sequence); accepted steps have a finite
+amplitude within ``amplitude_bound`` and ``stop_amplitude``; the run ends with
+:class:`~tdgl.AmplitudeStop` past ``stop_amplitude``, with :class:`~tdgl.BlowUpError` past
+``amplitude_bound``, on non-finite values of an accepted step, on a collapse of the step size
+below ``dt_min`` and after ``max_steps`` steps; what it did is counted in a
+:class:`StepStatistics` (typed: no shared dictionary; the contract's
+:class:`foundation.stepper.Statistics` and the TDGL's own counters), which the py-pde adapter
 copies into ``solver.info`` and the errors carry.
+
+*The registry.* Each scheme is also registered in :data:`foundation.stepper.STEPPERS`, run by
+the controller (:mod:`tdgl.core.stepping`).
 """
 
 from __future__ import annotations
@@ -50,6 +55,8 @@ from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 from pde.tools.math import OnlineStatistics
+
+from foundation.stepper import Statistics
 
 from ..spectral import SpectralProblem
 
@@ -81,15 +88,11 @@ class StepControl:
 
 
 @dataclass
-class StepStatistics:
-    """What the steps of a run did (counted by the controller and the scheme)."""
+class StepStatistics(Statistics):
+    """What the steps of a run did (counted by the controller and the scheme): the contract's
+    counters (``rhs`` counts the evaluations of N̂, each a transform pair, or one forward
+    transform of a known field) and the TDGL's own."""
 
-    steps: int = 0
-    """accepted steps"""
-    steps_rejected: int = 0
-    """rejected trial steps"""
-    nonlinear_evaluations: int = 0
-    """evaluations of N̂ (each a transform pair, or one forward transform of a known field)"""
     transforms: int = 0
     """FFTs (forward and inverse)"""
     phi_evaluations: int = 0
@@ -103,18 +106,13 @@ class StepStatistics:
     skipped: list[str] = field(default_factory=list)
     """work the run left out, one sentence each (the quintic term, ξ-terms, …)"""
 
-    @property
-    def trial_steps(self) -> int:
-        """int: accepted and rejected steps"""
-        return self.steps + self.steps_rejected
-
     def as_info(self) -> dict[str, Any]:
         """The counters as py-pde's ``solver.info`` entries (its dictionary contract; py-pde
         reads the step sizes as an ``OnlineStatistics``)."""
         return {
             "steps": self.steps,
-            "steps_rejected": self.steps_rejected,
-            "nonlinear_evaluations": self.nonlinear_evaluations,
+            "steps_rejected": self.rejected,
+            "nonlinear_evaluations": self.rhs,
             "transforms": self.transforms,
             "phi_evaluations": self.phi_evaluations,
             "phi_reused": self.phi_reused,
@@ -135,17 +133,6 @@ class Trial(NamedTuple):
     """max|δ| of the embedded error estimate (absolute; NaN without an estimate)"""
     data: Any
     """what the scheme needs to make the trial its current state"""
-
-
-class Advance(NamedTuple):
-    """What :meth:`~tdgl.core.stepping.controller.Controller.advance` returns."""
-
-    u: np.ndarray
-    """A at t_end"""
-    t: float
-    """t_end"""
-    dt_next: float
-    """the step the controller would try next"""
 
 
 SCHEMES: dict[str, type[Scheme]] = {}
@@ -221,8 +208,8 @@ def scheme_names() -> tuple[str, ...]:
 
 
 def scheme(name: str) -> type[Scheme]:
-    """The scheme registered as ``name``; ValueError naming ``method`` and the choices."""
+    """The scheme registered as ``name``; ValueError naming ``scheme`` and the choices."""
     if name not in SCHEMES:
-        msg = f"method must be one of {scheme_names()}, got {name!r}"
+        msg = f"scheme must be one of {scheme_names()}, got {name!r}"
         raise ValueError(msg)
     return SCHEMES[name]

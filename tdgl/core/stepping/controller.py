@@ -1,22 +1,28 @@
 r"""The one step-size controller of every scheme (accept, reject, grow; rounding, bounds, stops).
 
-*Acceptance.* A trial step of size h is accepted if its error estimate
-``max|δ| ≤ 0.5·tolerance·max|A|`` (relative: so that blow-up is followed accurately, and so
-that the growth of a pattern from small noise, which carries relative errors unchanged to the
-saturated state, is resolved; until issue 12 the scale was max(1, max|A|), absolute below
-|A| = 1, which in scene (c) of docs/benchmarks.md, from noise of amplitude 0.01, let relative
-errors 100·tolerance through in the growth phase), max|A| being the smaller of its values
+*Acceptance* (:attr:`Controller.error_norm`). A trial step of size h is accepted if its error
+estimate ``max|δ| ≤ 0.5·tolerance·max|A|`` (relative: so that blow-up is followed accurately,
+and so that the growth of a pattern from small noise, which carries relative errors unchanged
+to the saturated state, is resolved; an absolute scale below |A| = 1, max(1, max|A|), in
+scene (c) of docs/benchmarks.md, from noise of amplitude 0.01, let relative errors
+100·tolerance through in the growth phase), max|A| being the smaller of its values
 before and after the step: a trial step that explodes is measured against where it started
 and rejected, not accepted because its wrong answer is small relative to its own size. The
 fraction 0.5: at the stability edge of large steps (a slow approach to an equilibrium) the
 controller holds the estimate near its bound and the error stays there, so the bound is kept
 below the tolerance. Non-finite trial steps are rejected, never accepted.
 
-*Step size.* The next step is ``h·min(4, 0.9·err^(−1/p))`` after an accepted step (4 below a
+*Step size.* The project's one rule, :func:`foundation.stepper.step_factor` with its
+constants: the next step is ``h·min(4, 0.9·err^(−1/p))`` after an accepted step (4 below a
 relative error of 1e-6) and ``h·max(0.2, 0.9·err^(−1/p))`` after a rejected one (0.2 if
 non-finite), p the scheme's ``estimate_order``; a step clipped to end a segment does not lower
 the step carried on; steps are capped by ``dt_max`` and, for schemes with a ``step_grid``,
 rounded down to powers of 2^(1/step_grid) so that cached weights are reused.
+
+*The stepper contract* (:class:`foundation.stepper.Stepper`). :meth:`Controller.start` takes
+a state and the first step, :meth:`Controller.advance` reaches a target time exactly and
+returns :data:`foundation.stepper.REACHED`, or raises: the stops below are exceptions, which
+carry the states through py-pde's controller to the caller.
 
 *Stops.* Past ``stop_amplitude`` an accepted step ends the run with
 :class:`~tdgl.AmplitudeStop` (the state beyond and the last one within the bound); past
@@ -30,26 +36,26 @@ of at most ``dt``.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 
 import numpy as np
 
+from foundation.stepper import REACHED, Outcome, Stepper, step_factor
+
 from ..errors import AmplitudeStop, BlowUpError
 from ..kernels import max_abs
-from .contract import Advance, Scheme, StepControl, StepStatistics, Trial
+from .contract import Scheme, StepControl, StepStatistics, Trial
 
-SAFETY, GROW, SHRINK = 0.9, 4.0, 0.2
-"""Step-size control: safety factor, largest growth and largest shrink factor per step."""
 ACCEPT_FRACTION = 0.5
 """A step is accepted while max|δ| ≤ this fraction of the tolerance (module docstring)."""
 SCALE_FLOOR = 1e-300
 """The smallest scale of the tolerance (A = 0 is stepped, its error estimate is 0)."""
-TINY_ERROR = 1e-6
-"""Relative errors below this grow the step by the largest factor."""
 
 
-class Controller:
-    """Advances a scheme from t to t_end with adaptive or fixed steps (module docstring).
+class Controller(Stepper):
+    """Advances a scheme to one target time after another, adaptive or fixed steps (module
+    docstring): the TDGL's :class:`~foundation.stepper.Stepper`, one for every scheme.
 
     Args:
         scheme: the scheme, on its problem.
@@ -57,6 +63,11 @@ class Controller:
         statistics: where accepted and rejected steps and step sizes are counted.
         describe_cause: the cause of a blow-up at time t, as text.
     """
+
+    error_norm = (
+        "max-norm relative: the scheme's embedded estimate ≤ 0.5·tolerance·max|A|, max|A| the "
+        "smaller before and after the step"
+    )
 
     def __init__(
         self,
@@ -66,35 +77,66 @@ class Controller:
         describe_cause: Callable[[float], str],
     ):
         self.scheme = scheme
+        self.name = scheme.name
         self.control = control
         self.statistics = statistics
         self.describe_cause = describe_cause
-        self._exponent = -1.0 / scheme.estimate_order
+        self._t = math.nan
+        self._dt = math.nan
 
-    def advance(self, u: np.ndarray, t: float, t_end: float, dt: float) -> Advance:
-        """Advance the physical field ``u`` (not modified) from t to t_end.
+    @property
+    def t(self) -> float:
+        return self._t
+
+    @property
+    def y(self) -> np.ndarray:
+        """A of the current state (physical space)."""
+        return self.scheme.u
+
+    @property
+    def dt_next(self) -> float:
+        """The step the controller would try next (the fixed step of fixed steps): pass it as
+        ``dt`` of the next :meth:`start` to continue the step sequence."""
+        return self._dt
+
+    def start(self, u: np.ndarray, t: float, dt: float) -> None:
+        """Take the physical field ``u`` (not modified) at t as the current state.
 
         Args:
             u: the field A at t.
-            t: the start time.
-            t_end: the end time, reached exactly.
+            t: the time.
             dt: the fixed step, or the first trial step of the adaptive control.
         """
-        scheme = self.scheme
-        scheme.start(u, t)
-        if not self.control.adaptive:
-            steps = max(1, math.ceil((t_end - t) / dt - 1e-9))
-            h = (t_end - t) / steps
-            for i in range(steps):
-                trial = scheme.trial(t, h, estimate=False)
-                self._accept(trial, t, h, h, "fixed step")
-                t = t_end if i == steps - 1 else t + h
-            return Advance(scheme.u, t, dt)
-        return self._advance_adaptive(t, t_end, dt)
+        self.scheme.start(u, t)
+        self._t, self._dt = t, dt
 
-    def _advance_adaptive(self, t: float, t_end: float, dt: float) -> Advance:
+    def advance(self, t_target: float) -> Outcome:
+        """Advance the current state to t_target (reached exactly); the stops raise (module
+        docstring)."""
+        started = time.perf_counter()
+        try:
+            if self.control.adaptive:
+                self._advance_adaptive(t_target)
+            else:
+                self._advance_fixed(t_target)
+        finally:
+            self.statistics.wall += time.perf_counter() - started
+        return REACHED
+
+    def _advance_fixed(self, t_end: float) -> None:
+        scheme, t = self.scheme, self._t
+        steps = max(1, math.ceil((t_end - t) / self._dt - 1e-9))
+        h = (t_end - t) / steps
+        for i in range(steps):
+            trial = scheme.trial(t, h, estimate=False)
+            self._accept(trial, t, h, h, "fixed step")
+            t = t_end if i == steps - 1 else t + h
+            self._t = t
+
+    def _advance_adaptive(self, t_end: float) -> None:
         control, scheme, stats = self.control, self.scheme, self.statistics
-        h_opt = self._round(min(dt, control.dt_max))
+        order, t = scheme.estimate_order, self._t
+        h_opt = self._dt = self._round(min(self._dt, control.dt_max))
         amplitude = max_abs(scheme.u)
         while t < t_end:
             remaining = t_end - t
@@ -103,23 +145,21 @@ class Controller:
             with np.errstate(all="ignore"):  # scale: the smaller of max|A| before and after
                 size = max(SCALE_FLOOR, min(trial.amplitude, amplitude))
                 error = trial.error / (ACCEPT_FRACTION * control.tolerance * size)
-            if np.isfinite(error) and error <= 1.0:
+            accepted = bool(np.isfinite(error) and error <= 1.0)
+            if accepted:
                 self._accept(trial, t, h, h_opt, "adaptive")
                 amplitude = trial.amplitude
                 t = t_end if h == remaining else t + h
-                factor = GROW if error < TINY_ERROR else min(GROW, SAFETY * error**self._exponent)
+                self._t = t
             else:
-                stats.steps_rejected += 1
+                stats.rejected += 1
                 scheme.reject(trial)
-                factor = (
-                    SHRINK
-                    if not np.isfinite(error)
-                    else max(SHRINK, SAFETY * error**self._exponent)
-                )
+            factor = step_factor(error, order, accepted)
             clipped_and_accepted = h < h_opt and t == t_end
             h_opt = self._round(
                 min(max(h * factor, h_opt if clipped_and_accepted else 0.0), control.dt_max)
             )
+            self._dt = h_opt
             if h_opt < control.dt_min * max(1.0, abs(t)):
                 self._blow_up(f"the step size collapsed to {h_opt:.3g} at t = {t:.6g}", t)
             if t < t_end and stats.trial_steps >= control.max_steps:
@@ -130,7 +170,6 @@ class Controller:
                     "dynamics is too fast for the span (raise max_steps or the tolerance)",
                     t,
                 )
-        return Advance(scheme.u, t, h_opt)
 
     def _round(self, h: float) -> float:
         """h rounded down to the scheme's grid 2^(j/step_grid) (unchanged without one)."""

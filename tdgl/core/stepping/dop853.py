@@ -113,7 +113,7 @@ class DOP853(Scheme, name="dop853"):
         p = self.problem
         v = p.backward(yh)
         out, amplitude = p.nonlinear_and_max(v)
-        self.statistics.nonlinear_evaluations += 1
+        self.statistics.rhs += 1
         linear = p.linear0
         if p.has_hybrid_terms and t < self.drop_time:
             d1, d2 = evaluate(p.d1, np.array([t]))[0], evaluate(p.d2, np.array([t]))[0]

@@ -100,7 +100,7 @@ class ETD35(ExponentialScheme, name="etd35"):
     def start(self, u: np.ndarray, t: float) -> None:
         p = self.problem
         uh = p.forward(u)
-        self.statistics.nonlinear_evaluations += 1
+        self.statistics.rhs += 1
         self._state = (t, u, uh, p.nonlinear(u))
         self._own = False
 
@@ -134,7 +134,7 @@ class ETD35(ExponentialScheme, name="etd35"):
         uh_new = self._take(uh)
         combination_kernel(w7, tuple(rows(x) for x in (uh, f1, f3, f4, f5, f6)), rows(uh_new))
         u_new = p.backward(uh_new)
-        self.statistics.nonlinear_evaluations += 1
+        self.statistics.rhs += 1
         n_new, amplitude = p.nonlinear_and_max(u_new, self._take(u_new))
         error = np.nan
         if estimate:

@@ -147,7 +147,7 @@ class ETDRK4(ExponentialScheme, name="etdrk4"):
             self._history = None  # not a continuation of the last run: no previous F̂
         p = self.problem
         uh = p.forward(u)
-        self.statistics.nonlinear_evaluations += 1
+        self.statistics.rhs += 1
         self._state = (t, u, uh, p.nonlinear(u))
         self._own = False
 
@@ -160,7 +160,7 @@ class ETDRK4(ExponentialScheme, name="etdrk4"):
         if not estimate:
             uh_new = self.step(uh, nu, t, h).uh
             u_new = p.backward(uh_new)
-            self.statistics.nonlinear_evaluations += 1
+            self.statistics.rhs += 1
             n_new, amplitude = p.nonlinear_and_max(u_new)
             return Trial(u_new, amplitude, np.nan, Accepted(uh_new, n_new))
         stages = self.step(uh, nu, t, h, self._history)
@@ -170,7 +170,7 @@ class ETDRK4(ExponentialScheme, name="etdrk4"):
             u_new = self._take(stages.uh)
             np.copyto(u_new, stages.uh)
             u_new = p.backward(u_new, overwrite=True)
-        self.statistics.nonlinear_evaluations += 1
+        self.statistics.rhs += 1
         n_new, amplitude = p.nonlinear_and_max(u_new, self._take(u_new))
         f_new = n_new
         if stages.remainder is not None:

@@ -179,7 +179,7 @@ class ExponentialScheme(Scheme):
         ``overwrite``: v̂ is not needed afterwards; without a remainder N̂(v) is then formed in
         its memory."""
         if n is None:
-            self.statistics.nonlinear_evaluations += 1
+            self.statistics.rhs += 1
             in_place = overwrite and remainder is None
             n = self.problem.nonlinear_spectral(vh, overwrite=in_place)
         elif remainder is not None:

@@ -87,7 +87,7 @@ class Lawson8(ExponentialScheme, name="lawson8"):
     def start(self, u: np.ndarray, t: float) -> None:
         p = self.problem
         uh = p.forward(u)
-        self.statistics.nonlinear_evaluations += 1
+        self.statistics.rhs += 1
         self._state = (t, u, uh, p.nonlinear(u))
 
     def trial(self, t: float, h: float, estimate: bool = True) -> Trial:
@@ -123,7 +123,7 @@ class Lawson8(ExponentialScheme, name="lawson8"):
             uh_new = np.empty_like(uh)
             lawson_stage_kernel(y, k, h * _TABLEAU.B, e(1.0, 1), rows(uh_new))
             u_new = p.backward(uh_new)
-            self.statistics.nonlinear_evaluations += 1
+            self.statistics.rhs += 1
             n_new, amplitude = p.nonlinear_and_max(u_new)
             f_new = n_new
             if remainders[-1] is not None:

@@ -1,4 +1,4 @@
-"""method="dop853": scipy's DOP853 on the Fourier system, against exact solutions and ETDRK4."""
+"""scheme="dop853": scipy's DOP853 on the Fourier system, against exact solutions and ETDRK4."""
 
 from __future__ import annotations
 
@@ -55,7 +55,7 @@ def test_uniform_landau_solution_to_the_tolerance(tolerance):
     sigma, beta, a0, t_end = 1.0, -1.0, 0.05, 6.0
     eq = tdgl.LayeringTDGL(sigma, 0.5, beta)
     result, info = tdgl.solve(
-        eq, uniform_1d(a0), t_end, tolerance=tolerance, method="dop853", ret_info=True
+        eq, uniform_1d(a0), t_end, tolerance=tolerance, scheme="dop853", ret_info=True
     )
     exact = landau(t_end, a0, sigma, beta)
     assert np.max(np.abs(result.data - exact)) / exact < tolerance  # measured: 1e-3…1e-2·tol
@@ -79,7 +79,7 @@ def test_agrees_with_etdrk4_on_2d_time_dependent_hybrid_terms():
     state = smooth_2d()
     options = {"tolerance": 1e-10, "hybrid_cutoff": math.inf}
     reference = tdgl.solve(eq, state, (0.0, 2.0), **options)
-    result, info = tdgl.solve(eq, state, (0.0, 2.0), method="dop853", ret_info=True, **options)
+    result, info = tdgl.solve(eq, state, (0.0, 2.0), scheme="dop853", ret_info=True, **options)
     error = np.max(np.abs(result.data - reference.data)) / np.max(np.abs(reference.data))
     assert error < 1e-8
     assert info["solver"]["steps"] > 0 and info["solver"]["arithmetic"] == "complex"
@@ -90,14 +90,14 @@ def test_segments_carry_the_step_and_equal_one_call():
     grid = pde.CartesianGrid([[0, 20.0]], [64], periodic=True)
     z = grid.axes_coords[0]
     state = pde.ScalarField(grid, 0.1 + 0.05 * np.cos(2 * np.pi * z / 20), dtype=complex)
-    one = tdgl.solve(eq, state, 4.0, tolerance=1e-9, method="dop853")
+    one = tdgl.solve(eq, state, 4.0, tolerance=1e-9, scheme="dop853")
     storage = pde.MemoryStorage()
     _, info = tdgl.solve(
         eq,
         state,
         4.0,
         tolerance=1e-9,
-        method="dop853",
+        scheme="dop853",
         tracker=[storage.tracker(0.5)],
         ret_info=True,
     )
@@ -110,7 +110,7 @@ def test_cubic_blow_up_time():
     t_star = math.log(1 + sigma / (beta * a0**2)) / (2 * sigma)
     eq = tdgl.LayeringTDGL(sigma, 0.1, beta)
     with pytest.raises(tdgl.BlowUpError, match="amplitude_bound") as err:
-        tdgl.solve(eq, uniform_1d(a0), 2 * t_star, method="dop853", amplitude_bound=1e3)
+        tdgl.solve(eq, uniform_1d(a0), 2 * t_star, scheme="dop853", amplitude_bound=1e3)
     assert abs(err.value.t - t_star) < 0.01 * t_star
     assert np.all(np.isfinite(err.value.state.data))
 
@@ -118,20 +118,20 @@ def test_cubic_blow_up_time():
 def test_stop_amplitude_ends_with_the_state_beyond_it():
     eq = tdgl.LayeringTDGL(1.0, 0.1, -1.0)
     with pytest.raises(tdgl.AmplitudeStop) as err:
-        tdgl.solve(eq, uniform_1d(0.01), 10.0, method="dop853", stop_amplitude=0.5)
+        tdgl.solve(eq, uniform_1d(0.01), 10.0, scheme="dop853", stop_amplitude=0.5)
     exact = landau(err.value.t, 0.01, 1.0, -1.0)
     assert err.value.amplitude >= 0.5
     assert np.max(np.abs(err.value.state.data)) == pytest.approx(exact, rel=1e-5)
 
 
-def test_bad_method_and_fixed_steps_are_refused():
+def test_bad_scheme_and_fixed_steps_are_refused():
     eq = tdgl.LayeringTDGL(1.0, 0.1, -1.0)
     names = scheme_names()  # the registry grew by "etd35" and "lawson8" in issue 21
     assert names[:2] == ("etdrk4", "dop853")
-    with pytest.raises(ValueError, match=re.escape(f"method must be one of {names}, got 'rk4'")):
-        tdgl.solve(eq, uniform_1d(0.1), 1.0, method="rk4")
-    with pytest.raises(ValueError, match="method 'dop853' is adaptive only: got a fixed step"):
-        tdgl.solve(eq, uniform_1d(0.1), 1.0, dt=0.1, method="dop853")
+    with pytest.raises(ValueError, match=re.escape(f"scheme must be one of {names}, got 'rk4'")):
+        tdgl.solve(eq, uniform_1d(0.1), 1.0, scheme="rk4")
+    with pytest.raises(ValueError, match="scheme 'dop853' is adaptive only: got a fixed step"):
+        tdgl.solve(eq, uniform_1d(0.1), 1.0, dt=0.1, scheme="dop853")
 
 
 def test_max_steps_ends_a_run_that_would_not_end():
@@ -140,4 +140,4 @@ def test_max_steps_ends_a_run_that_would_not_end():
     data = 0.1 * np.cos(2 * np.pi * grid.axes_coords[0] / 10) + 0.2
     state = pde.ScalarField(grid, data, dtype=complex)
     with pytest.raises(tdgl.BlowUpError, match="max_steps = 50 steps done by t = "):
-        tdgl.solve(eq, state, 100.0, method="dop853", max_steps=50)
+        tdgl.solve(eq, state, 100.0, scheme="dop853", max_steps=50)

@@ -36,7 +36,9 @@ def test_embedded_estimate_and_local_error_orders():
     for h in STEPS:
         stepper.start(u, T0)
         trial = stepper.trial(T0, h)
-        reference, _, _ = fine.advance(u, T0, T0 + h, h / SUBSTEPS)
+        fine.start(u, T0, h / SUBSTEPS)
+        fine.advance(T0 + h)
+        reference = fine.y
         estimates.append(trial.error)
         errors.append(np.abs(trial.u - reference).max())
     estimate_order = np.polyfit(np.log(STEPS), np.log(estimates), 1)[0]

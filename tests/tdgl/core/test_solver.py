@@ -1,4 +1,4 @@
-"""The "etdrk4" py-pde solver: trackers, py-pde agreement, blow-up, ill-posedness, skipping."""
+"""The "spectral" py-pde solver: trackers, py-pde agreement, blow-up, ill-posedness, skipping."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import pde
 import pytest
 
 import tdgl
+from foundation.renames import RenamedWarning
 
 
 def field_1d(data_of_z, n=32, length=10.0):
@@ -33,7 +34,7 @@ def test_registered_solver_with_storage_tracker():
     result = eq.solve(
         field_1d(wave),
         t_range=2.0,
-        solver="etdrk4",
+        solver="spectral",
         tolerance=1e-8,
         tracker=[storage.tracker(0.5)],
     )
@@ -43,6 +44,26 @@ def test_registered_solver_with_storage_tracker():
     assert info["dt_adaptive"] and info["steps"] > 0
     assert "quintic term (εγ = 0)" in info["skipped"]
     assert info["phi_reused"] > 0
+
+
+def test_the_old_solver_name_and_keyword_give_a_notice_and_the_same_run():
+    """solver="etdrk4" is solver="spectral", method= is scheme= (each with a one-line notice)."""
+    eq = tdgl.LayeringTDGL(0.5 + 0.1j, 0.2, -1 + 0.3j)
+    new, info = eq.solve(
+        field_1d(wave), t_range=1.0, solver="spectral", scheme="etd35", tracker=None,
+        tolerance=1e-8, ret_info=True,
+    )  # fmt: skip
+    with pytest.warns(RenamedWarning, match="^'solver=\"etdrk4\"' is now 'solver=\"spectral\"'$"):
+        old = eq.solve(field_1d(wave), t_range=1.0, solver="etdrk4", scheme="etd35", tracker=None,
+                       tolerance=1e-8)  # fmt: skip
+    np.testing.assert_array_equal(old.data, new.data)
+    with pytest.warns(RenamedWarning, match="^'method=' is now 'scheme='$"):
+        old, old_info = tdgl.solve(
+            eq, field_1d(wave), 1.0, method="etd35", tolerance=1e-8, ret_info=True
+        )
+    np.testing.assert_array_equal(old.data, new.data)
+    assert old_info["solver"]["method"] == info["solver"]["method"]
+    assert old_info["solver"]["steps"] == info["solver"]["steps"]
 
 
 def test_agrees_with_py_pde_runge_kutta():
@@ -67,7 +88,7 @@ def test_agrees_with_py_pde_runge_kutta():
 def test_fixed_step_through_py_pde():
     eq = tdgl.LayeringTDGL(0.5, 0.2, -1.0)
     _, info = eq.solve(
-        field_1d(wave), t_range=1.0, dt=0.05, solver="etdrk4", tracker=None, ret_info=True
+        field_1d(wave), t_range=1.0, dt=0.05, solver="spectral", tracker=None, ret_info=True
     )
     assert not info["solver"]["dt_adaptive"] and info["solver"]["steps"] == 20
 

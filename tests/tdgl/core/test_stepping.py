@@ -66,7 +66,7 @@ def test_etd35_has_order_five_on_time_dependent_hybrid_terms():
     steps = np.array([1 / 4, 1 / 8, 1 / 16])
     errors = [
         np.abs(
-            tdgl.solve(eq, state, 1.0, dt=h, method="etd35", hybrid_cutoff=math.inf).data
+            tdgl.solve(eq, state, 1.0, dt=h, scheme="etd35", hybrid_cutoff=math.inf).data
             - reference
         ).max()
         for h in steps
@@ -79,11 +79,11 @@ def test_lawson8_has_order_eight_on_time_dependent_hybrid_terms():
     """Fixed steps h = 1, 1/2, 1/4 over τ = 0…4 against ETD(3,5) at h = 1/64 (a different
     scheme: its error there is below 1e-13); measured order 7.75."""
     eq, state = _order_problem()
-    reference = tdgl.solve(eq, state, 4.0, dt=1 / 64, method="etd35", hybrid_cutoff=math.inf)
+    reference = tdgl.solve(eq, state, 4.0, dt=1 / 64, scheme="etd35", hybrid_cutoff=math.inf)
     steps = np.array([1.0, 0.5, 0.25])
     errors = [
         np.abs(
-            tdgl.solve(eq, state, 4.0, dt=h, method="lawson8", hybrid_cutoff=math.inf).data
+            tdgl.solve(eq, state, 4.0, dt=h, scheme="lawson8", hybrid_cutoff=math.inf).data
             - reference.data
         ).max()
         for h in steps
@@ -95,15 +95,15 @@ def test_lawson8_has_order_eight_on_time_dependent_hybrid_terms():
 def test_etd35_adaptive_meets_the_landau_solution_and_counts_its_ffts():
     sigma, beta, a0, t_end = 1 + 0.5j, -1 - 0.7j, 0.1 * np.exp(0.3j), 5.0
     eq = tdgl.LayeringTDGL(sigma, 0.2, beta)
-    for method, per_step in (("etdrk4", 9), ("etd35", 13), ("lawson8", 24)):
+    for name, per_step in (("etdrk4", 9), ("etd35", 13), ("lawson8", 24)):
         result, info = tdgl.solve(
-            eq, field_1d(a0), t_end, tolerance=1e-10, method=method, ret_info=True
+            eq, field_1d(a0), t_end, tolerance=1e-10, scheme=name, ret_info=True
         )
         np.testing.assert_allclose(result.data, cubic_exact(sigma, beta, a0, t_end), rtol=1e-9)
         solver = info["solver"]
         trials = solver["steps"] + solver["steps_rejected"]
         assert solver["transforms"] == per_step * trials + 2  # + Â and N̂ of the start
-        assert solver["method"] == SCHEMES[method].description
+        assert solver["method"] == SCHEMES[name].description
 
 
 @pytest.mark.parametrize("backend", transforms.BACKENDS)
