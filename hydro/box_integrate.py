@@ -7,13 +7,16 @@ BoxDiscretisation.blocks`, 𝓛0 at the Kelvin wavevector), so that the stiff li
 sound, diffusion, the shear of every mode — is implicit and each stage costs one batched 4×4
 product (the inverses of I − γhW are formed once per step). The embedded solution gives the
 error estimate, measured against ``rtol`` times the size of the deviation from the uniform
-state (fields weighted by their natural scales) plus ``atol`` per mode; the step is
-controlled as usual for a pair of orders (p, p − 1) (:data:`SAFETY`, :data:`GROWTH`).
+state (fields weighted by their natural scales) plus ``atol`` per mode
+(:attr:`BoxStepper.error_norm`); the step is controlled by the project's one rule for a pair
+of orders (p, p − 1), :func:`foundation.stepper.step_factor` with its constants.
 :data:`METHOD` (ROS34PW2, order 3) is the default, chosen by the measurements in
 docs/hydro.md; ROS2 (order 2) is the alternative.
 
 After every accepted step the strain is brought back to |S| ≤ L_x/(2L_y) by a remap by the
 nearest whole number of box lengths (exact); steps end on the requested output times.
+:class:`BoxStepper` is the box's :class:`foundation.stepper.Stepper`; each method of
+:data:`hydro.rosenbrock.TABLEAUS` is registered in :data:`foundation.stepper.STEPPERS`.
 """
 
 from __future__ import annotations
@@ -26,16 +29,16 @@ import numpy as np
 import scipy.linalg
 
 from foundation.checks import real_scalar
+from foundation.stepper import REACHED, Outcome, Statistics, Status, Stepper, register, step_factor
 
 from .box_discretisation import FIELDS, BoxDiscretisation
 from .rosenbrock import TABLEAUS, step
 
 METHOD = "ROS34PW2"
 """The default Rosenbrock–W method (:data:`hydro.rosenbrock.TABLEAUS`)."""
-SAFETY = 0.9
-"""Safety factor of the step-size controller."""
-GROWTH = (0.2, 4.0)
-"""Smallest and largest factor by which the step may change."""
+STEP_FLOOR = 1e-12
+"""A step below this fraction of max(1, |target|) ends the advance as failed (the step
+collapsed)."""
 LAYER = 1e-2
 """Relative departure of the x-averaged ν or θ from ν0, θ0 above which the k_x = 0 row of W is
 the column's exact dense Jacobian (:class:`_MeanColumn`); below it the uniform-state blocks
@@ -72,7 +75,19 @@ def _apply(inverse: np.ndarray, vector: np.ndarray) -> np.ndarray:
     return np.einsum("xyab,bxy->axy", inverse, vector)
 
 
-class BoxStepper:
+@dataclass
+class BoxStatistics(Statistics):
+    """The contract's counters and the box's own."""
+
+    blocks: int = 0
+    """evaluations of the per-mode 4×4 blocks of W (one per trial step)"""
+    remaps: int = 0
+    """remaps of the strain by whole box lengths"""
+    dense: int = 0
+    """trial steps with the dense column of :class:`_MeanColumn`"""
+
+
+class BoxStepper(Stepper):
     """The adaptive integration of one box, advanced to one target time after another.
 
     Its state — τ, the spectra of c − c0, the strain S since the last remap and the next trial
@@ -91,9 +106,14 @@ class BoxStepper:
         method: the Rosenbrock–W method, a name of :data:`hydro.rosenbrock.TABLEAUS`.
 
     Attributes:
-        stats: steps, rejected steps, right-hand sides, block evaluations, remaps and steps
-            with the dense column of :class:`_MeanColumn` so far.
+        statistics: steps, rejected steps, right-hand sides, block evaluations, remaps, steps
+            with the dense column of :class:`_MeanColumn` and wall time so far.
     """
+
+    error_norm = (
+        "weighted RMS over the modes, rtol·‖y‖ + atol·√M (fields scaled by their natural "
+        "sizes; the estimate filtered by (I − γhW)⁻¹)"
+    )
 
     def __init__(
         self,
@@ -110,56 +130,82 @@ class BoxStepper:
         if method not in TABLEAUS:
             msg = f"method = {method!r} is not one of {tuple(TABLEAUS)}"
             raise ValueError(msg)
-        self.box, self.tableau = box, TABLEAUS[method]
+        self.box, self.tableau, self.name = box, TABLEAUS[method], method
         self.rtol = real_scalar("rtol", rtol, positive=True)
         self.atol = real_scalar("atol", atol, positive=True)
         self.tau = real_scalar("tau", tau)
         self.strain = real_scalar("strain", strain)
         self.h = real_scalar("h", h, positive=True)
-        self.y = np.array(spectra, dtype=complex)
-        self.stats = {"steps": 0, "rejected": 0, "rhs": 0, "blocks": 0, "remaps": 0, "dense": 0}
+        self.spectra = np.array(spectra, dtype=complex)
+        self.statistics = BoxStatistics()
         self._f0: np.ndarray | None = None
+
+    @property
+    def t(self) -> float:
+        """τ of the current state."""
+        return self.tau
+
+    @property
+    def y(self) -> np.ndarray:
+        """The spectra of c − c0 of the current state (on the sheared grid of :attr:`strain`)."""
+        return self.spectra
+
+    @property
+    def dt_next(self) -> float:
+        return self.h
+
+    @property
+    def stats(self) -> dict[str, int]:
+        """The counters of :attr:`statistics` but the wall time, by name (the application's
+        reading)."""
+        counts = self.statistics.as_dict()
+        del counts["wall"]
+        return counts
 
     def state(self) -> tuple[float, np.ndarray, float, float]:
         """(τ, spectra, S, next trial step h): what a resumed stepper starts from."""
-        return self.tau, self.y, self.strain, self.h
+        return self.tau, self.spectra, self.strain, self.h
 
     def primitive(self) -> dict[str, np.ndarray]:
         """The primitive deviations of the current state on the laboratory grid."""
-        return self.box.primitive(self.y, self.strain)
+        return self.box.primitive(self.spectra, self.strain)
 
-    def advance(
-        self, target: float, progress: Callable[[float], None] | None = None
-    ) -> tuple[str, str]:
-        """Step until τ = ``target`` (the last step ends on it).
+    def advance(self, t_target: float, progress: Callable[[float], None] | None = None) -> Outcome:
+        """Step until τ = ``t_target`` (the last step ends on it).
 
         Args:
-            target: the time to reach (≥ τ).
+            t_target: the time to reach (≥ τ).
             progress: called with τ after every accepted step.
 
         Returns:
-            ("tau_end", "") when reached, or ("failed", why): a non-physical state or a step
-            collapsed below 10⁻¹² of the time; the state is then the last accepted one. A
-            KeyboardInterrupt leaves the state of the last accepted step.
+            :data:`~foundation.stepper.REACHED`, or ``(FAILED, why)``: a non-physical state or
+            a step collapsed below :data:`STEP_FLOOR` of the time; the state is then the last
+            accepted one. A KeyboardInterrupt leaves the state of the last accepted step.
         """
-        box, tableau, grid = self.box, self.tableau, self.box.grid_
-        exponent = -1.0 / tableau.order
+        started = time.perf_counter()
+        try:
+            return self._advance(t_target, progress)
+        finally:
+            self.statistics.wall += time.perf_counter() - started
+
+    def _advance(self, target: float, progress: Callable[[float], None] | None) -> Outcome:
+        box, tableau, grid, stats = self.box, self.tableau, self.box.grid_, self.statistics
         weights = 1.0 / box.scales[:, None, None]
-        count = float(np.sqrt(self.y[0].size))
+        count = float(np.sqrt(self.spectra[0].size))
         eye = np.eye(4)
-        floor = 1e-12 * max(abs(target), 1.0)
+        floor = STEP_FLOOR * max(abs(target), 1.0)
         if self._f0 is None:
-            self._f0 = box.rhs(self.y, self.strain)
-            self.stats["rhs"] += 1
+            self._f0 = box.rhs(self.spectra, self.strain)
+            stats.rhs += 1
         while self.tau < target - 1e-14 * max(abs(target), 1.0):
-            tau, y, strain = self.tau, self.y, self.strain
+            tau, y, strain = self.tau, self.spectra, self.strain
             h = min(self.h, target - tau)
             end_strain = strain + h / box.eps
             w = box.blocks(strain + 0.5 * h / box.eps)
             inverse = np.linalg.inv(eye - tableau.gamma * h * w)
             column = _MeanColumn.where_needed(box, y, tableau.gamma * h)
-            self.stats["blocks"] += 1
-            self.stats["dense"] += isinstance(column, _MeanColumn)
+            stats.blocks += 1
+            stats.dense += isinstance(column, _MeanColumn)
 
             def rhs(
                 t: float, state: np.ndarray, s0: float = strain, t0: float = tau
@@ -173,7 +219,7 @@ class BoxStepper:
                     lambda v, m=w, c=column: c.multiply(v, _apply(m, v)),
                     first=self._f0,
                 )  # fmt: skip
-            self.stats["rhs"] += tableau.stages - 1
+            stats.rhs += tableau.stages - 1
             new = new * grid.mask(end_strain)
             error = column.solve(error, _apply(inverse, error))  # stiff parts filtered out
             size = np.sqrt(np.sum(np.abs(y * weights) ** 2))
@@ -184,26 +230,29 @@ class BoxStepper:
             if reason is None:
                 reason = _unphysical(box, new)
             if reason is not None:
-                self.stats["rejected"] += 1
-                shrink = SAFETY * norm**exponent if 1.0 < norm < np.inf else GROWTH[0]
-                self.h = h * max(GROWTH[0], shrink)
+                stats.rejected += 1
+                self.h = h * step_factor(norm, tableau.order, accepted=False)
                 if self.h < floor:
-                    return "failed", f"{reason} at τ = {tau:.6g}"
+                    return Outcome(Status.FAILED, f"{reason} at τ = {tau:.6g}")
                 continue
             lengths = int(np.rint(end_strain / grid.remap_strain))
             if lengths:
                 new = grid.remap(new, lengths)
                 end_strain -= lengths * grid.remap_strain
-                self.stats["remaps"] += 1
-            grown = min(GROWTH[1], SAFETY * norm**exponent) if norm > 0 else GROWTH[1]
-            self.tau, self.y, self.strain, self.h = tau + h, new, end_strain, h * grown
+                stats.remaps += 1
+            grown = step_factor(norm, tableau.order, accepted=True)
+            self.tau, self.spectra, self.strain, self.h = tau + h, new, end_strain, h * grown
             self._f0 = None  # the state changed: its right-hand side is stale until computed
-            self.stats["steps"] += 1
+            stats.steps += 1
             if progress is not None:
                 progress(self.tau)
-            self._f0 = box.rhs(self.y, self.strain)
-            self.stats["rhs"] += 1
-        return "tau_end", ""
+            self._f0 = box.rhs(self.spectra, self.strain)
+            stats.rhs += 1
+        return REACHED
+
+
+for _name in TABLEAUS:
+    register(_name, BoxStepper)
 
 
 def run(
@@ -254,9 +303,9 @@ def run(
     started = time.perf_counter()
     try:
         for target in [*times, tau_end]:
-            outcome, why = stepper.advance(float(target), progress)
-            if outcome != "tau_end":
-                status, message = outcome, why
+            outcome = stepper.advance(float(target), progress)
+            if not outcome.reached:
+                status, message = outcome.status.value, outcome.message
                 break
             if len(frames) < times.size:
                 frames.append(stepper.primitive())

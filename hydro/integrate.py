@@ -4,9 +4,10 @@ The unknown is the deviation δ = c − c0 from the uniform state in the slow ti
 the relative tolerance acts on the perturbation, not on the O(1) base fields, and the absolute
 tolerance scales with the initial amplitude and each field's natural size (ν0, ν0θ0^{1/2},
 ν0θ0/2). The stiff sound waves (|λ| ≈ 0.1 per unit t at the highest modes against a growth
-rate ~1e-8) call for an L-stable implicit method: scipy's Radau with the complex-step Jacobian
-of :meth:`LayeringDNS.jacobian` (exact to round-off; scipy's finite-difference Jacobian with
-increments ∝ |δ| makes Radau crawl).
+rate ~1e-8) call for an L-stable implicit method: scipy's Radau, stepped by
+:class:`hydro.radau.RadauStepper` (the project's stepper contract; the steps, outputs and stops
+of ``solve_ivp``), with the complex-step Jacobian of :meth:`LayeringDNS.jacobian` (exact to
+round-off; scipy's finite-difference Jacobian with increments ∝ |δ| makes Radau crawl).
 """
 
 from __future__ import annotations
@@ -16,10 +17,12 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
+
+from foundation.stepper import Status
 
 from .blas import one_blas_thread
 from .layering_discretisation import LayeringDiscretisation, dense_memory
+from .radau import RadauStepper, Stop
 from .reduction import LandauCoefficients, landau, slow_manifold
 
 _DEFAULT = object()
@@ -173,48 +176,26 @@ def run(
     def hit_nu_max(_tau: float, delta: np.ndarray) -> float:
         return float(np.max(z0[: dns.points] + delta[: dns.points]) - nu_max)
 
-    hit_nu_max.terminal = True
-    hit_nu_max.direction = 1.0
-
     def steady(_tau: float, delta: np.ndarray) -> float:
         rate = np.linalg.norm(fun(0.0, delta) * weights) / np.linalg.norm(delta * weights)
         return float(rate - steady_tol * sigma)
 
-    steady.terminal = True
-    steady.direction = -1.0
-    accepted = [0.0]
-
-    def passed(tau: float, _delta: np.ndarray) -> float:
-        """Never zero: solve_ivp evaluates it once at every accepted step's end (and, as it
-        never changes sign, nowhere else), so it reports where the step just accepted began."""
-        if tau > accepted[0]:
-            if accepted[0] > 0:
-                progress(accepted[0])
-            accepted[0] = tau
-        return 1.0
-
-    events = [steady] if nu_max is None else [hit_nu_max, steady]
-    if progress is not None:
-        events.append(passed)
-    t_eval = np.linspace(0.0, tau_end, outputs)
+    stops = [Stop("steady", steady, -1.0)]
+    if nu_max is not None:
+        stops.insert(0, Stop("nu_max", hit_nu_max, 1.0))
+    stepper = RadauStepper(fun, jac, 0.0, z_start - z0, tau_end, rtol=rtol, atol=atol, stops=stops)
+    taus: list[float] = []
+    states: list[np.ndarray] = []
     start = time.perf_counter()
-    sol = solve_ivp(
-        fun,
-        (0.0, tau_end),
-        z_start - z0,
-        method="Radau",
-        jac=jac,
-        rtol=rtol,
-        atol=atol,
-        t_eval=t_eval,
-        events=events,
-    )
+    for target in np.linspace(0.0, tau_end, outputs):
+        outcome = stepper.advance(float(target), progress)
+        if outcome.status is Status.FAILED:
+            break
+        taus.append(stepper.t)  # an output time, or where the run stopped (state kept)
+        states.append(z0 + stepper.y)
+        if outcome.status is Status.STOPPED:
+            break
     wall = time.perf_counter() - start
-    taus, states = list(sol.t), [z0 + s for s in sol.y.T]
-    stopped = [i for i, t in enumerate(sol.t_events) if len(t)]
-    if stopped:  # keep the state where the run stopped
-        taus.append(float(sol.t_events[stopped[0]][0]))
-        states.append(z0 + sol.y_events[stopped[0]][0])
     if progress is not None:
         progress(taus[-1])
     prims = np.array([dns.primitive(z) for z in states])
@@ -223,11 +204,10 @@ def run(
     growth = np.real(rates)
     nu_hi = prims[:, 0].max(axis=1)
     outside = bool(np.any(nu_hi > top))
-    names = ["nu_max", "steady"] if nu_max is not None else ["steady"]
-    if not sol.success:
-        status, message = "failed", f"Radau failed at τ = {sol.t[-1]:.6g}: {sol.message}"
-    elif stopped:
-        status = names[stopped[0]]
+    if outcome.status is Status.FAILED:
+        status, message = "failed", f"Radau failed at τ = {taus[-1]:.6g}: {outcome.message}"
+    elif outcome.status is Status.STOPPED:
+        status = outcome.message
         message = (
             f"max ν reached nu_max = {nu_max:.6g} at τ = {taus[-1]:.6g}: beyond it g(ν) "
             f"({dns.closure.g_name}) is outside its range; state kept"
@@ -258,5 +238,10 @@ def run(
         status=status,
         message=message,
         outside_validity=outside,
-        stats={"nfev": sol.nfev, "njev": sol.njev, "nlu": sol.nlu, "wall_s": wall},
+        stats={
+            "nfev": stepper.statistics.rhs,
+            "njev": stepper.statistics.jacobians,
+            "nlu": stepper.statistics.factorizations,
+            "wall_s": wall,
+        },
     )
