@@ -16,8 +16,9 @@ fills :data:`STEPPERS` with all of them; this module imports neither):
   dop853, lawson8) on the Fourier system; a stop raises (:class:`~tdgl.BlowUpError`,
   :class:`~tdgl.AmplitudeStop`, carrying the states py-pde's controller hands on);
 - :class:`hydro.box_integrate.BoxStepper` — the shearing box's Rosenbrock–W methods (ROS2,
-  ROS34PW2), per-mode 4×4 solves;
-- :class:`hydro.integrate.RadauStepper` — the 1D layering DNS by scipy's Radau IIA.
+  ROS34PW2), per-mode 4×4 solves; a failure returns an outcome;
+- :class:`hydro.radau.RadauStepper` — the 1D layering DNS (:mod:`hydro.integrate`) by scipy's
+  Radau IIA, stepped directly (its stops, :class:`hydro.radau.Stop`, return an outcome).
 
 *The registry.* A subclass registers by its class keyword ``name``
 (``class RadauStepper(Stepper, name="radau")``); a stepper that runs several schemes chosen
@@ -28,6 +29,15 @@ an embedded pair whose error estimate is O(h^p): ``safety·error^(−1/p)`` with
 [:data:`SHRINK`, :data:`GROW`] (Hairer, Nørsett & Wanner, *Solving ODEs I*, II.4). The TDGL
 controller and the shearing box use it with the same constants; the Radau stepper keeps
 scipy's own controller (its factor comes from the Newton iteration as well).
+
+*What stays each family's own.* The error norm (:attr:`Stepper.error_norm`: the TDGL's
+max-norm relative to max|A|, the box's weighted RMS over the modes, scipy's weighted RMS per
+component); the step floor (the TDGL's ``dt_min``·max(1, |t|), raising; the box's
+``STEP_FLOOR``·max(1, |target|), failing; scipy's spacing of floats, failing); how a target is
+met (the TDGL and the box clip the last step to end on it, Radau reads it from the dense
+output of the step that covers it, as ``solve_ivp`` with ``t_eval``); and the resume state
+(the box's ``state()`` restarts exactly the same steps; the TDGL continues from ``dt_next``
+and keeps its scheme's history in the process only; Radau's internal state is scipy's).
 
 Standard library only (the bottom floor; the families bring numpy and scipy).
 """
