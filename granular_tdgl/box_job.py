@@ -1,4 +1,5 @@
-"""The shearing-box job: a scene with ``equation.kind = "shearing-box"``, run by ``run``.
+"""The shearing-box job: a :class:`~granular_tdgl.scene.BoxScene` as a
+:class:`~granular_tdgl.jobs.job.Job` (driven by :func:`granular_tdgl.jobs.driver.drive`).
 
 No TDGL is solved: the scene's model point, box and initial amplitude go to the
 hydrodynamics eq:hy1–eq:hy4 in a Lees–Edwards box (:class:`hydro.ShearingBoxDNS`,
@@ -30,8 +31,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -46,11 +47,11 @@ from hydro.box_integrate import BoxStepper
 from hydro.shearing_box import FIELDS, STATE_BYTES
 
 from . import resources
+from .jobs.driver import computed_line
+from .jobs.job import PLOTS, Job, JobResult, deferred_sigint
 from .problem import initial_state, lengths
-from .progress import run_bar, stopped
-from .run import PLOTS, RunResult, computed_line, deferred_sigint, summary_tail
 from .runfile import RunFile
-from .scene import Scene, SceneError, initial_path, parameter_point
+from .scene import BoxScene, SceneError, initial_path, parameter_point
 
 RELATIVE = {"nu": "ν/ν0", "u": "u/√θ0", "w": "w/√θ0", "theta": "θ/θ0"}
 """The relative deviation of each field (the validity bound's scales)."""
@@ -70,7 +71,7 @@ class BoxProblem:
         notes: sentences for the summary.
     """
 
-    scene: Scene
+    scene: BoxScene
     box: ShearingBoxDNS
     q: float
     amplitude: np.ndarray
@@ -105,19 +106,21 @@ class BoxProblem:
 
 
 @dataclass
-class BoxResult(RunResult):
-    """What a shearing-box run did: a :class:`~granular_tdgl.run.RunResult` of a
-    :class:`BoxProblem` (``blow_up`` stays None: the hydrodynamics does not blow up, it stops;
-    ``arithmetic`` stays empty), with the rejected steps and the steps that needed the dense
-    column of a layer."""
+class BoxResult(JobResult):
+    """What a shearing-box run did: a :class:`~granular_tdgl.jobs.job.JobResult` of a
+    :class:`BoxProblem` (``blow_up`` stays None: the hydrodynamics does not blow up, it stops),
+    with the rejected steps and the steps that needed the dense column of a layer."""
 
     problem: BoxProblem
     rejected: int = 0
     dense: int = 0
 
+    def summary_lines(self) -> list[str]:
+        return _summary_lines(self)
+
 
 def build(
-    scene: Scene,
+    scene: BoxScene,
     guard: Callable[[resources.Estimate], None] | None = None,
     max_memory: float | None = None,
 ) -> BoxProblem:
@@ -175,7 +178,7 @@ def build(
     return BoxProblem(scene, box, q, amplitude, initial, grid, notes)
 
 
-def resource_estimate(scene: Scene) -> resources.Estimate:
+def resource_estimate(scene: BoxScene) -> resources.Estimate:
     """Memory (the stepper's arrays, the dense column of a layer), disk and frames of a run."""
     nx, ny = scene.domain.points
     n = nx * ny
@@ -206,7 +209,7 @@ def _in_band(amplitude: np.ndarray, wavelengths: int, dealias: float) -> np.ndar
 
 
 def _add_layer(
-    scene: Scene, box: ShearingBoxDNS, perturbation: dict[str, np.ndarray]
+    scene: BoxScene, box: ShearingBoxDNS, perturbation: dict[str, np.ndarray]
 ) -> dict[str, np.ndarray]:
     """The x-independent state (ν, u − εy, w, θ) of ``initial.path`` plus the perturbation."""
     path = initial_path(scene)
@@ -229,80 +232,30 @@ def _add_layer(
     }
 
 
-def run_locked(
-    problem: BoxProblem, path: Path, resume: bool, progress: bool, plots: bool | None,
-    started: float,
-) -> BoxResult:  # fmt: skip
-    """The run, with the output directory locked (:func:`granular_tdgl.run.run`)."""
-    scene = problem.scene
-    result = BoxResult(problem, path)
-    storage, stepper, index = _open(problem, path, resume, result)
-    result.startup = time.perf_counter() - started
-    times = problem.output_times()
-    begun = time.perf_counter()
-    bar = run_bar(scene.name, problem.t_start, problem.t_end, stepper.tau, progress)
+class BoxJob(Job):
+    """A shearing-box scene as a job: a :class:`hydro.box_integrate.BoxStepper` advanced from
+    one output time to the next."""
 
-    def advanced(tau: float) -> None:
-        bar.update(tau - problem.t_start - bar.n)
+    def __init__(self, scene: BoxScene) -> None:
+        super().__init__(scene)
+        self.stepper: BoxStepper | None = None
 
-    try:
-        with one_blas_thread():
-            for t_next in times[index + 1 :] if result.status == "running" else []:
-                outcome, why = stepper.advance(t_next, advanced)
-                if outcome != "tau_end":
-                    result.status = "stopped"
-                    result.stop = f"stopped at τ = {stepper.tau:.6g}: {why} (the last frame is "
-                    result.stop += f"τ = {times[times.index(t_next) - 1]:.6g})"
-                    stopped(bar, scene.name, why)
-                    break
-                _write_frame(problem, storage, stepper)
-                reason = _stop_reason(problem, storage, stepper.tau, result)
-                if reason:
-                    result.status, result.stop = "stopped", reason
-                    stopped(bar, scene.name, reason.split(":")[0])
-                    break
-            else:
-                if result.status == "running":
-                    result.status = "complete"
-    except KeyboardInterrupt:
-        result.status = "interrupted"
-        result.stop = f"interrupted (SIGINT) after τ = {stepper.tau:.6g}; continue with --resume"
-    except BaseException as err:
-        result.status = "failed"
-        result.stop = f"failed after τ = {stepper.tau:.6g}: {err}"
-        raise
-    finally:
-        bar.close()
-        result.steps, result.rejected = stepper.stats["steps"], stepper.stats["rejected"]
-        result.dense = stepper.stats["dense"]
-        with deferred_sigint():
-            storage.set_attributes(
-                status=result.status, stop=result.stop, breakdown=result.breakdown
-            )
-    result.stepping = time.perf_counter() - begun
-    if not result.stop:
-        result.stop = f"reached time.end = {problem.t_end:.6g}"
-    if result.dense == 0 and result.steps:
-        result.skipped.append(
-            "the dense Jacobian of the x-averaged column: the mean state stayed within 1 % of "
-            "uniform, where the uniform-state blocks are that Jacobian (hydro.box_integrate.LAYER)"
-        )
-    if (scene.output.plots if plots is None else plots) and result.status != "interrupted":
-        begun = time.perf_counter()
-        result.files.extend(_plots(problem, path))
-        result.plotting = time.perf_counter() - begun
-    result.files.insert(0, path)
-    return result
+    @property
+    def tau(self) -> float:
+        return self.scene.time.start if self.stepper is None else self.stepper.tau
 
+    def build(
+        self, path: Path, guard: Callable[[resources.Estimate], None], max_memory: float | None
+    ) -> None:
+        self.result = BoxResult(build(self.scene, guard, max_memory), path)
 
-def _open(
-    problem: BoxProblem, path: Path, resume: bool, result: BoxResult
-) -> tuple[RunFile, BoxStepper, int]:
-    """Start (or reopen) the file and the stepper; return them and the output index."""
-    scene, box = problem.scene, problem.box
-    options = {"rtol": scene.solver.tolerance, "atol": scene.box.atol, "method": scene.box.method}
-    times = problem.output_times()
-    if not resume:
+    def _options(self) -> dict[str, object]:
+        scene = self.scene
+        return {"rtol": scene.solver.tolerance, "atol": scene.box.atol, "method": scene.box.scheme}
+
+    def create(self, path: Path) -> RunFile:
+        problem, scene = self.result.problem, self.scene
+        box = problem.box
         nx, ny = box.grid_.points
         extras = {
             "fields": ((4, nx, ny), float),
@@ -311,26 +264,59 @@ def _open(
         }
         info = {"scene": scene.to_dict(), "t_start": problem.t_start, "status": "running",
                 "stop": "", "kind": "shearing-box"}  # fmt: skip
-        stepper = BoxStepper(
+        self.stepper = BoxStepper(
             box, box.conservative(problem.initial), tau=problem.t_start, h=scene.time.dt,
-            **options,
+            **self._options(),
         )  # fmt: skip
-        with deferred_sigint():
-            storage = RunFile.create(path, pde.ScalarField(problem.grid, 0j), info, extras)
+        storage = RunFile.create(path, pde.ScalarField(problem.grid, 0j), info, extras)
+        _write_frame(problem, storage, self.stepper)
+        return storage
+
+    def reopen(self, storage: RunFile) -> float:
+        tau, _, h = storage.last()
+        spectra, strain = storage.row("spectra"), float(storage.row("strain"))
+        self.stepper = BoxStepper(
+            self.result.problem.box, spectra, tau=tau, strain=strain, h=h, **self._options()
+        )
+        return tau
+
+    @contextmanager
+    def stepping(self, bar: object) -> Iterator[None]:
+        with one_blas_thread():
+            yield
+
+    def advance(self, t_next: float, storage: RunFile, shown: Callable[[float], None]) -> str:
+        problem, result, stepper = self.result.problem, self.result, self.stepper
+        before = stepper.tau
+        outcome, why = stepper.advance(t_next, shown)
+        if outcome != "tau_end":
+            result.status = "stopped"
+            result.stop = f"stopped at τ = {stepper.tau:.6g}: {why} (the last frame is τ = "
+            result.stop += f"{before:.6g})"
+            return why
         _write_frame(problem, storage, stepper)
-        return storage, stepper, 0
-    storage = RunFile(path)
-    attributes = storage.attributes()
-    tau, _, h = storage.last()
-    spectra, strain = storage.row("spectra"), float(storage.row("strain"))
-    stepper = BoxStepper(box, spectra, tau=tau, strain=strain, h=h, **options)
-    result.resumed_at = tau
-    if attributes.get("status") in ("complete", "stopped"):
-        result.status, result.stop = attributes["status"], attributes.get("stop", "")
-        result.breakdown = attributes.get("breakdown")
-        problem.notes.append("--resume: this run had already finished; nothing was computed")
-    index = int(np.argmin(np.abs(np.asarray(times) - tau)))
-    return storage, stepper, index
+        reason = _stop_reason(problem, storage, stepper.tau, result)
+        if reason:
+            result.status, result.stop = "stopped", reason
+            return reason.split(":")[0]
+        return ""
+
+    def finish(self) -> None:
+        result, stats = self.result, self.stepper.stats
+        result.steps, result.rejected, result.dense = (
+            stats["steps"],
+            stats["rejected"],
+            stats["dense"],
+        )
+        if result.dense == 0 and result.steps:
+            result.skipped.append(
+                "the dense Jacobian of the x-averaged column: the mean state stayed within 1 % "
+                "of uniform, where the uniform-state blocks are that Jacobian "
+                "(hydro.box_integrate.LAYER)"
+            )
+
+    def plots(self, path: Path) -> list[Path]:
+        return _plots(self.result.problem, path)
 
 
 def _write_frame(problem: BoxProblem, storage: RunFile, stepper: BoxStepper) -> None:
@@ -404,15 +390,15 @@ def _plots(problem: BoxProblem, path: Path) -> list[Path]:
     ]  # fmt: skip
 
 
-def summary(result: BoxResult) -> str:
-    """The run's report: the box, what was computed, the envelope's structure at the first and
-    last frame, the paper's hybrid TDGL and the hydrodynamics in one line each, the files."""
+def _summary_lines(result: BoxResult) -> list[str]:
+    """The summary's head: the box, what was computed, the envelope's structure at the first
+    and last frame, the paper's hybrid TDGL and the hydrodynamics in one line each."""
     from .hydro_truth import point_line
 
     p, scene = result.problem, result.problem.scene
     lines = [
         f"scene {scene.name!r}: granular model, shearing-box DNS of eq:hy1–eq:hy4 "
-        f"(Lees–Edwards, sheared Fourier modes, {scene.box.method})",
+        f"(Lees–Edwards, sheared Fourier modes, {scene.box.scheme})",
     ]
     lines += [f"  {note}" for note in p.notes]
     lines.append(
@@ -456,8 +442,7 @@ def summary(result: BoxResult) -> str:
         lines.append(
             f"at the stop: τ = {b['tau']:.6g}, max|Ā| = {b['max_amplitude']:.4g} ({parts})"
         )
-    lines += summary_tail(result)
-    return "\n".join(lines)
+    return lines
 
 
 def _paper_line(problem: BoxProblem) -> str:

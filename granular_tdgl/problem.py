@@ -26,7 +26,7 @@ from tdgl.core.wellposedness import plan_hybrid
 
 from .reconstruct import Carrier, refinement
 from .resources import Estimate, estimate, frame_count
-from .scene import MIN_POINTS_PER_LENGTH, Scene, SceneError, initial_path
+from .scene import MIN_POINTS_PER_LENGTH, Scene, SceneError, TDGLScene, initial_path
 
 VALIDITY_BOUND = "validity bound"
 """The name of the run's stop where a field is ``stop.validity`` off its base value (never
@@ -35,7 +35,7 @@ VALIDITY_BOUND = "validity bound"
 
 @dataclass
 class Problem:
-    """A scene made concrete.
+    """A TDGL scene made concrete.
 
     Args:
         scene: the scene.
@@ -49,7 +49,7 @@ class Problem:
         notes: sentences for the summary (what was decided and why).
     """
 
-    scene: Scene
+    scene: TDGLScene
     eq: Any
     state: pde.ScalarField
     t_start: float
@@ -67,7 +67,7 @@ class Problem:
         return [*times, self.t_end]
 
 
-def build(scene: Scene, guard: Callable[[Estimate], None] | None = None) -> Problem:
+def build(scene: TDGLScene, guard: Callable[[Estimate], None] | None = None) -> Problem:
     """Coefficients, equation, grid, initial state and solver options of a scene.
 
     Args:
@@ -85,12 +85,13 @@ def build(scene: Scene, guard: Callable[[Estimate], None] | None = None) -> Prob
     grid = _grid(scene, carrier)
     _check_resolution(scene, eq, grid)
     state = initial_state(scene, grid, unit(scene, _q_c(scene, carrier)))
+    _check_initial_bound(scene, state)
     options: dict[str, Any] = {
         "tolerance": scene.solver.tolerance,
         "dt": scene.time.dt,
         "adaptive": True,
         "symbols": scene.solver.symbols,
-        "method": scene.solver.method,
+        "method": scene.solver.scheme,
     }
     if scene.solver.hybrid_tol is not None:
         options["hybrid_tol"] = scene.solver.hybrid_tol
@@ -119,7 +120,7 @@ def build(scene: Scene, guard: Callable[[Estimate], None] | None = None) -> Prob
     return problem
 
 
-def resource_estimate(scene: Scene, carrier: Carrier | None) -> Estimate:
+def resource_estimate(scene: TDGLScene, carrier: Carrier | None) -> Estimate:
     """Memory, disk and frames of the run (:mod:`granular_tdgl.resources`), from the scene
     alone."""
     t, points = scene.time, scene.domain.points
@@ -130,11 +131,11 @@ def resource_estimate(scene: Scene, carrier: Carrier | None) -> Estimate:
         factor = refinement(points[-1], zeta_length, carrier.q_c,
                             scene.output.points_per_wavelength)  # fmt: skip
         refined = float(math.prod(points)) * factor
-    arrays = SCHEMES[scene.solver.method].arrays
+    arrays = SCHEMES[scene.solver.scheme].arrays
     return estimate(points, frames, refined, plots=scene.output.plots, scheme_arrays=arrays)
 
 
-def _coefficients(scene: Scene) -> tuple[Any, Carrier | None, list[str]]:
+def _coefficients(scene: TDGLScene) -> tuple[Any, Carrier | None, list[str]]:
     """The TDGL coefficients and the carrier of the model."""
     m = scene.model
     if m.kind == "coefficients":
@@ -159,30 +160,31 @@ def _coefficients(scene: Scene) -> tuple[Any, Carrier | None, list[str]]:
 
     flow = GranularShear(e=m.e, nu0=m.nu0, eps=m.eps, g=m.g, transport=m.transport)
     try:
-        if m.method == "dns":
+        if m.route == "hydro-reduction":
             from hydro import tdgl_coefficients
 
             c = tdgl_coefficients(flow, q=m.q)
         else:
-            c = flow.tdgl(m.method, q=m.q, qx=m.qx)
+            c = flow.tdgl(m.route, q=m.q, qx=m.qx)
     except NoCriticalWavenumberError as err:
         msg = f"model: {err.reason}; set model.q to evaluate the coefficients at a chosen q"
         raise SceneError(msg) from None
-    carrier = Carrier.from_flow(flow, float(c.q_c), m.method)
+    carrier = Carrier.from_flow(flow, float(c.q_c), m.route)
     where = "q_c" if m.q is None else "q = model.q"
     notes = [
-        f"granular coefficients ({m.method}): σ = σ_c, d = d̄, β = β̄, γ = γ̄ at {where} = "
+        f"granular coefficients ({m.route}): σ = σ_c, d = d̄, β = β̄, γ = γ̄ at {where} = "
         f"{c.q_c:.4g}; closure: {flow.closure.label}"
     ]
-    if m.method == "dns":
+    if m.route == "hydro-reduction":
         notes.append(
-            "dns: σ_c, d, β, γ of the hydrodynamics' own reduction (hydro.tdgl_coefficients, "
-            "docs/hydro.md); d1 = d2 = 0 (the reduction is of the layering geometry)"
+            "hydro-reduction: σ_c, d, β, γ of the hydrodynamics' own reduction "
+            "(hydro.tdgl_coefficients, docs/hydro.md); d1 = d2 = 0 (the reduction is of the "
+            "layering geometry)"
         )
     return c, carrier, notes
 
 
-def _equation(scene: Scene, c: Any) -> Any:
+def _equation(scene: TDGLScene, c: Any) -> Any:
     overrides: dict[str, Any] = {"gamma": 0.0} if scene.equation.order == "cubic" else {}
     if scene.equation.kind == "layering":
         return LayeringTDGL.from_coefficients(c, **overrides)
@@ -201,16 +203,16 @@ def lengths(scene: Scene, q_c: float | None) -> tuple[float, ...]:
     return tuple(L * unit(scene, q_c) for L in scene.domain.length)
 
 
-def _q_c(scene: Scene, carrier: Carrier | None) -> float | None:
+def _q_c(scene: TDGLScene, carrier: Carrier | None) -> float | None:
     return carrier.q_c if carrier is not None else scene.model.q_c
 
 
-def _grid(scene: Scene, carrier: Carrier | None) -> pde.CartesianGrid:
+def _grid(scene: TDGLScene, carrier: Carrier | None) -> pde.CartesianGrid:
     bounds = [(0.0, L) for L in lengths(scene, _q_c(scene, carrier))]
     return pde.CartesianGrid(bounds, list(scene.domain.points), periodic=True)
 
 
-def _check_resolution(scene: Scene, eq: Any, grid: pde.CartesianGrid) -> None:
+def _check_resolution(scene: TDGLScene, eq: Any, grid: pde.CartesianGrid) -> None:
     """At least MIN_POINTS_PER_LENGTH points per diffusion length √(|d|/|σ|), per axis."""
     if eq.sigma == 0:
         return
@@ -254,14 +256,18 @@ def initial_state(scene: Scene, grid: pde.CartesianGrid, scale: float) -> pde.Sc
             f"initial.amplitude = {ini.amplitude!r} (or initial.background) is too large"
         )
         raise SceneError(msg)
-    peak, bound = float(np.abs(data).max()), scene.solver.amplitude_bound
+    return pde.ScalarField(grid, data, label="A", dtype=complex)
+
+
+def _check_initial_bound(scene: TDGLScene, state: pde.ScalarField) -> None:
+    """The initial state lies within ``solver.amplitude_bound`` (the blow-up bound)."""
+    peak, bound = float(np.abs(state.data).max()), scene.solver.amplitude_bound
     if peak > bound:
         msg = (
-            f"initial: max|Ā| = {peak:.4g} of the initial state ({ini.kind}) exceeds "
+            f"initial: max|Ā| = {peak:.4g} of the initial state ({scene.initial.kind}) exceeds "
             f"solver.amplitude_bound = {bound:.4g}: lower initial.amplitude"
         )
         raise SceneError(msg)
-    return pde.ScalarField(grid, data, label="A", dtype=complex)
 
 
 def noise(
@@ -318,7 +324,7 @@ def _read_initial(scene: Scene, grid: pde.CartesianGrid) -> np.ndarray:
     return data
 
 
-def _bound(scene: Scene, carrier: Carrier | None) -> tuple[float, str]:
+def _bound(scene: TDGLScene, carrier: Carrier | None) -> tuple[float, str]:
     """The amplitude at which the run stops: the validity bound (a field ``stop.validity``
     off its base value), or a given bound."""
     bound, reason = scene.solver.amplitude_bound, "solver.amplitude_bound (blow-up)"

@@ -1,6 +1,9 @@
-"""The main job: run a scene with a progress bar, writing HDF5 as it goes, resumable.
+"""The TDGL job, and the entry point of every run: :func:`run` a scene, :func:`summary`.
 
-Design (docs/scenes.md):
+A TDGL scene is a :class:`TDGLJob` (:mod:`granular_tdgl.jobs.job`), a shearing-box scene a
+:class:`~granular_tdgl.box_job.BoxJob`; :func:`granular_tdgl.jobs.driver.drive` runs either
+(the lock, ``--overwrite``/``--resume``, the resource guard, Ctrl-C). The TDGL job
+(docs/scenes.md):
 
 * The run is cut into segments at the output times t_k = t_start + k·interval. Each segment
   is one :func:`tdgl.solve` call from the stored state at t_k, with the ξ-term drop time fixed
@@ -9,10 +12,9 @@ Design (docs/scenes.md):
   so the step sequence of a segment depends only on what its frame stores: a resumed run
   repeats the uninterrupted one exactly, and the step size is not restarted per segment.
 * Frames go into ``run.h5`` through :class:`~granular_tdgl.runfile.RunFile` (py-pde's storage
-  layout; the file is closed after every frame). SIGINT is deferred while a frame is written,
-  so Ctrl-C stops the run between writes; the file then ends with the last complete frame. A
-  hard stop during a write at worst leaves a row beyond the frame count, which readers ignore
-  and ``--resume`` overwrites.
+  layout; the file is closed after every frame), with SIGINT deferred. A hard stop during a
+  write at worst leaves a row beyond the frame count, which readers ignore and ``--resume``
+  overwrites.
 * The run stops early at the validity bound, where a reconstructed field is ``stop.validity``
   (10 %) off its base value: the solver's ``stop_amplitude`` is set to that amplitude
   (:func:`granular_tdgl.problem.build`), the solver ends with :class:`~tdgl.AmplitudeStop`, and
@@ -21,15 +23,12 @@ Design (docs/scenes.md):
 
 from __future__ import annotations
 
-import contextlib
 import math
-import signal
-import threading
-import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pde
@@ -38,80 +37,17 @@ from tdgl.core.errors import AmplitudeStop, BlowUpError
 from tdgl.core.solver import solve
 
 from . import resources
-from .lock import LOCKFILE, output_lock, prepare_directory
+from .jobs.driver import OutputExistsError, computed_line, drive, stored_scene, summary
+from .jobs.job import FILENAME, PLOTS, Job, JobResult, deferred_sigint
 from .problem import VALIDITY_BOUND, Problem, build, lengths
-from .progress import compile_status, run_bar, stopped
-from .runfile import RunFile, RunFileError
-from .scene import Scene, SceneError, differences, flat, parameter_point, scene_from_dict
+from .progress import compile_status
+from .runfile import RunFile
+from .scene import BoxScene, Scene, parameter_point
 
-FILENAME = "run.h5"
-PLOTS = ("amplitude.png", "area_fraction.png", "history.png")
-
-
-class OutputExistsError(ValueError):
-    """The output exists and neither overwriting nor resuming was asked for."""
-
-
-@dataclass
-class RunResult:
-    """What a run did.
-
-    Args:
-        problem: the concrete problem.
-        path: the HDF5 file.
-        status: "running" (while it runs), then "complete" (time.end reached), "stopped"
-            (the stop amplitude or a blow-up ended it; ``stop`` says which), "interrupted"
-            (SIGINT; resumable) or "failed" (an error; the file says so).
-        stop: the sentence saying why the run ended.
-        breakdown: τ, max|Ā| and the relative perturbations where it stopped at its stop
-            amplitude (the validity bound, or ``stop.max_amplitude``).
-        skipped: what the solver skipped, and why (merged over segments).
-        files: every file written.
-        startup: seconds before the first step (from ``started``: imports, coefficients,
-            set-up, the first frame written).
-        stepping: seconds of stepping and writing.
-        plotting: seconds spent on the plots.
-        steps: accepted solver steps of this invocation.
-        blow_up: τ of a blow-up that ended the run (None if none).
-        arithmetic: which arithmetic the solver stepped in (real or complex FFTs, and why).
-        resumed_at: the τ a resumed run continued from.
-    """
-
-    problem: Problem
-    path: Path
-    status: str = "running"
-    stop: str = ""
-    breakdown: dict[str, float] | None = None
-    skipped: list[str] = field(default_factory=list)
-    files: list[Path] = field(default_factory=list)
-    startup: float = 0.0
-    stepping: float = 0.0
-    plotting: float = 0.0
-    steps: int = 0
-    blow_up: float | None = None
-    arithmetic: str = ""
-    resumed_at: float | None = None
-
-
-@contextmanager
-def deferred_sigint() -> Iterator[None]:
-    """Hold SIGINT back while the block runs; raise KeyboardInterrupt after it if one came."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    pending: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: pending.append(signum))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if pending:
-        raise KeyboardInterrupt
-
-
-def stored_scene(path: Path) -> Scene:
-    """The scene a run file was written from."""
-    return scene_from_dict(RunFile(path).attributes()["scene"])
+__all__ = [
+    "FILENAME", "PLOTS", "OutputExistsError", "RunResult", "TDGLJob", "run", "stored_scene",
+    "summary",
+]  # fmt: skip
 
 
 def run(
@@ -124,183 +60,109 @@ def run(
     plots: bool | None = None,
     started: float | None = None,
     max_memory: float | None = None,
-) -> RunResult:
-    """Run a scene (or resume it) and write ``run.h5`` and the plots (a shearing-box scene:
-    :mod:`granular_tdgl.box_job`, a :class:`~granular_tdgl.box_job.BoxResult`).
-
-    The output directory is locked for the whole run (:mod:`granular_tdgl.lock`): a second
-    process on it fails at once and changes nothing.
-
-    Args:
-        scene: the scene (with ``resume``, it must compute what the stored one computes).
-        out: the output directory (default ``scene.output.directory``).
-        overwrite: replace an existing run (its file and plots, as a whole).
-        resume: continue the run stored in the output directory.
-        progress: show a progress bar (stderr).
-        plots: write the PNG plots (default ``scene.output.plots``).
-        started: ``time.perf_counter()`` at program start, to count imports in the start-up.
-        max_memory: refuse a run needing more bytes of memory (default: half of the memory
-            available, :mod:`granular_tdgl.resources`).
+) -> JobResult:
+    """Run a scene (or resume it) and write ``run.h5`` and the plots: its job (a TDGL scene a
+    :class:`TDGLJob`, a shearing-box scene a :class:`~granular_tdgl.box_job.BoxJob`) driven by
+    :func:`granular_tdgl.jobs.driver.drive`, whose arguments these are.
 
     Returns:
-        What was done; the state of every frame is in the file.
+        What was done (a :class:`RunResult`, or a :class:`~granular_tdgl.box_job.BoxResult`);
+        the state of every frame is in the file.
     """
-    started = time.perf_counter() if started is None else started
-    out = Path(scene.output.directory if out is None else out)
-    created = not out.exists()
-    prepare_directory(out)
-    try:
-        return _run_in(scene, out, overwrite, resume, progress, plots, started, max_memory)
-    except BaseException:
-        if created and not (out / FILENAME).exists():  # refused before any frame: leave no trace
-            (out / LOCKFILE).unlink(missing_ok=True)
-            with contextlib.suppress(OSError):
-                out.rmdir()
-        raise
+    if isinstance(scene, BoxScene):
+        from .box_job import BoxJob
+
+        job: Job = BoxJob(scene)
+    else:
+        job = TDGLJob(scene)
+    return drive(
+        job, out=out, overwrite=overwrite, resume=resume, progress=progress, plots=plots,
+        started=started, max_memory=max_memory,
+    )  # fmt: skip
 
 
-def _run_in(
-    scene: Scene, out: Path, overwrite: bool, resume: bool, progress: bool,
-    plots: bool | None, started: float, max_memory: float | None,
-) -> RunResult:  # fmt: skip
-    """Checks, build and run with the output directory locked."""
-    path = out / FILENAME
-    with output_lock(out):
-        if resume:
-            _check_resumable(scene, path)
-        elif not overwrite:
-            existing = [p for p in (FILENAME, *PLOTS) if (out / p).exists()]
-            if existing:
-                msg = (
-                    f"{str(out)!r} already holds {', '.join(existing)}; pass --overwrite to "
-                    "replace it or --resume to continue it"
-                )
-                raise OutputExistsError(msg)
+@dataclass
+class RunResult(JobResult):
+    """What a TDGL run did: a :class:`~granular_tdgl.jobs.job.JobResult` of a
+    :class:`~granular_tdgl.problem.Problem`.
 
-        def guard(need: resources.Estimate) -> None:
-            resources.check(need, out, max_memory)
+    Args:
+        arithmetic: which arithmetic the solver stepped in (real or complex FFTs, and why).
 
-        if scene.is_box:
-            from . import box_job
+    ``status = "stopped"`` means the stop amplitude or a blow-up ended it (``stop`` says
+    which); ``breakdown`` holds τ, max|Ā| and the relative perturbations where it stopped at
+    its stop amplitude (the validity bound, or ``stop.max_amplitude``); ``skipped`` is what
+    the solver skipped, merged over segments; ``steps`` counts accepted solver steps.
+    """
 
-            problem = box_job.build(scene, guard, max_memory)
-        else:
-            problem = build(scene, guard)
-        if not resume:
-            for name in (FILENAME, *PLOTS):
-                (out / name).unlink(missing_ok=True)
-        if scene.is_box:
-            return box_job.run_locked(problem, path, resume, progress, plots, started)
-        return _run_locked(problem, path, resume, progress, plots, started)
+    problem: Problem
+    arithmetic: str = ""
+
+    def summary_lines(self) -> list[str]:
+        return _summary_lines(self)
 
 
-def _run_locked(
-    problem: Problem, path: Path, resume: bool, progress: bool, plots: bool | None,
-    started: float,
-) -> RunResult:  # fmt: skip
-    """The run itself, with the output directory locked."""
-    scene = problem.scene
-    result = RunResult(problem, path)
-    storage, state, t, index, dt = _open_storage(problem, path, resume, result)
-    result.startup = time.perf_counter() - started
-    times = problem.output_times()
-    begun = time.perf_counter()
-    bar = run_bar(scene.name, problem.t_start, problem.t_end, t, progress)
-    try:
-        if result.status == "running":
-            with compile_status(bar, scene.name) as compiling:
-                for t_next in times[index + 1 :]:
-                    state, t, dt = _segment(problem, storage, state, t, t_next, dt, result)
-                    bar.update(t - bar.n - problem.t_start)
-                    compiling.settle()
-                    if result.status != "running":
-                        stopped(bar, scene.name, _bar_stop(problem, result, t))
-                        break
-                else:
-                    result.status = "complete"
-    except KeyboardInterrupt:
-        result.status = "interrupted"
-        result.stop = f"interrupted (SIGINT) after τ = {t:.6g}; continue with --resume"
-    except BaseException as err:
-        result.status = "failed"
-        result.stop = f"failed after τ = {t:.6g}: {err}"
-        raise
-    finally:
-        bar.close()
-        with deferred_sigint():
-            storage.set_attributes(
-                status=result.status, stop=result.stop, breakdown=result.breakdown
-            )
-    result.stepping = time.perf_counter() - begun
-    if not result.stop:
-        result.stop = f"reached time.end = {problem.t_end:.6g}"
-    if (scene.output.plots if plots is None else plots) and result.status != "interrupted":
-        begun = time.perf_counter()
-        result.files.extend(_plots(problem, path))
-        result.plotting = time.perf_counter() - begun
-    result.files.insert(0, path)
-    return result
+class TDGLJob(Job):
+    """A TDGL scene as a job: one :func:`tdgl.solve` call per output interval."""
 
+    def __init__(self, scene: Scene) -> None:
+        super().__init__(scene)
+        self.state: pde.ScalarField | None = None
+        self.t = scene.time.start
+        self.dt = scene.time.dt
+        self._compiling: Any = None
 
-def _bar_stop(problem: Problem, result: RunResult, tau: float) -> str:
-    """Why the run ended early, for its progress bar."""
-    if result.blow_up is not None:
-        return f"blow-up at τ = {tau:.4g}"
-    return f"stopped at the validity bound max|Ā| = {problem.bound[0]:.4g} (τ = {tau:.4g})"
+    @property
+    def tau(self) -> float:
+        return self.t
 
+    def build(
+        self, path: Path, guard: Callable[[resources.Estimate], None], max_memory: float | None
+    ) -> None:
+        self.result = RunResult(build(self.scene, guard), path)
 
-def _check_resumable(scene: Scene, path: Path) -> None:
-    """The stored run is readable and was written from a scene computing the same."""
-    try:
-        stored = stored_scene(RunFile.existing(path).path)
-    except RunFileError as err:
-        msg = f"--resume: {err}"
-        raise OutputExistsError(msg) from None
-    except SceneError as err:
-        msg = f"--resume: the scene stored in {str(path)!r} is not valid here ({err})"
-        raise OutputExistsError(msg) from None
-    changed = differences(stored, scene)
-    if changed:
-        shown = ", ".join(
-            f"{key} (stored {flat(stored).get(key)!r}, now {flat(scene).get(key)!r})"
-            for key in changed[:5]
+    def create(self, path: Path) -> RunFile:
+        problem = self.result.problem
+        info = {"scene": self.scene.to_dict(), "t_start": problem.t_start, "status": "running",
+                "stop": ""}  # fmt: skip
+        storage = RunFile.create(path, problem.state, info)
+        storage.append(problem.state.data, problem.t_start, self.scene.time.dt)
+        self.state, self.t, self.dt = problem.state.copy(), problem.t_start, self.scene.time.dt
+        return storage
+
+    def reopen(self, storage: RunFile) -> float:
+        t, data, dt_next = storage.last()
+        self.state = pde.ScalarField(
+            self.result.problem.state.grid, data, label="A", dtype=complex
         )
-        more = f" and {len(changed) - 5} more" if len(changed) > 5 else ""
-        msg = f"--resume: the scene differs from the one stored in {str(path)!r}: {shown}{more}"
-        raise OutputExistsError(msg)
+        self.t = t
+        self.dt = self.scene.time.dt if dt_next is None else dt_next
+        return t
 
+    @contextmanager
+    def stepping(self, bar: Any) -> Iterator[None]:
+        with compile_status(bar, self.scene.name) as compiling:
+            self._compiling = compiling
+            yield
 
-def _open_storage(
-    problem: Problem, path: Path, resume: bool, result: RunResult
-) -> tuple[RunFile, pde.ScalarField, float, int, float]:
-    """Start (or reopen) the file; return it, the state, the time, the output index and the
-    first trial step (``time.dt`` at the start, the stored next step on resume)."""
-    times = problem.output_times()
-    if not resume:
-        info = {
-            "scene": problem.scene.to_dict(),
-            "t_start": problem.t_start,
-            "status": "running",
-            "stop": "",
-        }
-        with deferred_sigint():
-            storage = RunFile.create(path, problem.state, info)
-            storage.append(problem.state.data, problem.t_start, problem.scene.time.dt)
-        return storage, problem.state.copy(), problem.t_start, 0, problem.scene.time.dt
-    storage = RunFile(path)
-    attributes = storage.attributes()
-    t, data, dt_next = storage.last()
-    state = pde.ScalarField(problem.state.grid, data, label="A", dtype=complex)
-    result.resumed_at = t
-    if attributes.get("status") in ("complete", "stopped"):
-        result.status, result.stop = attributes["status"], attributes.get("stop", "")
-        result.breakdown = attributes.get("breakdown")
-        problem.notes.append("--resume: this run had already finished; nothing was computed")
-    index = int(np.argmin(np.abs(np.asarray(times) - t)))
-    if times[index] != t and result.status not in ("complete", "stopped"):
-        msg = f"--resume: the last stored τ = {t!r} is not an output time of the scene"
-        raise OutputExistsError(msg)
-    return storage, state, t, index, problem.scene.time.dt if dt_next is None else dt_next
+    def advance(self, t_next: float, storage: RunFile, shown: Callable[[float], None]) -> str:
+        problem, result = self.result.problem, self.result
+        self.state, self.t, self.dt = _segment(
+            problem, storage, self.state, self.t, t_next, self.dt, result
+        )
+        shown(self.t)
+        self._compiling.settle()
+        if result.status == "running":
+            return ""
+        if result.blow_up is not None:
+            return f"blow-up at τ = {self.t:.4g}"
+        return f"stopped at the validity bound max|Ā| = {problem.bound[0]:.4g} (τ = {self.t:.4g})"
+
+    def finish(self) -> None:
+        """Nothing: every segment adds its steps and skips to the result as it ends."""
+
+    def plots(self, path: Path) -> list[Path]:
+        return _plots(self.result.problem, path)
 
 
 def _segment(
@@ -427,12 +289,8 @@ def _plots(problem: Problem, path: Path) -> list[Path]:
     return files
 
 
-def summary(result: RunResult) -> str:
-    """The run's report: what was computed, what was skipped and why, where the files are."""
-    if result.problem.scene.is_box:
-        from .box_job import summary as box_summary
-
-        return box_summary(result)
+def _summary_lines(result: RunResult) -> list[str]:
+    """The summary's head: the equation, the grid, the notes, what was computed, the stop."""
     p, scene = result.problem, result.problem.scene
     grid = p.state.grid
     shape = " × ".join(str(n) for n in grid.shape)
@@ -449,7 +307,7 @@ def summary(result: RunResult) -> str:
         computed_line(
             result,
             p.t_start,
-            f"{result.steps} {scene.solver.method.upper()} steps (tolerance "
+            f"{result.steps} {scene.solver.scheme.upper()} steps (tolerance "
             f"{scene.solver.tolerance:g}, embedded error estimate, "
             f"{result.arithmetic or 'complex'} arithmetic), frames every "
             f"Δτ = {scene.time.interval:g}",
@@ -475,31 +333,4 @@ def summary(result: RunResult) -> str:
         lines.append(
             f"not stopped within the span (stop at max|Ā| = {p.bound[0]:.4g}: {p.bound[1]})"
         )
-    lines += summary_tail(result)
-    return "\n".join(lines)
-
-
-def computed_line(result: RunResult, t_start: float, work: str) -> str:
-    """The summary's "computed:" line: where the run started (or resumed) and ``work``, or
-    that nothing was computed (a resumed run that had already finished)."""
-    if result.steps == 0 and result.resumed_at is not None:
-        return "computed: nothing (the stored run had already finished)"
-    start = (
-        f"resumed at τ = {result.resumed_at:.6g}"
-        if result.resumed_at is not None
-        else f"from τ = {t_start:.6g}"
-    )
-    return f"computed: {start}, {work}"
-
-
-def summary_tail(result: RunResult) -> list[str]:
-    """The summary's last lines: what was skipped, the files, the wall time."""
-    lines = ["skipped:" + ("" if result.skipped else " nothing")]
-    lines += [f"  - {item}" for item in result.skipped]
-    lines.append("files:")
-    lines += [f"  {f}" for f in result.files]
-    lines.append(
-        f"wall time: start-up {result.startup:.2f} s, stepping {result.stepping:.2f} s, "
-        f"plots {result.plotting:.2f} s"
-    )
     return lines

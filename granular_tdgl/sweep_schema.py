@@ -17,7 +17,9 @@ The number of points is counted from the axis lengths (a grid axis is not built 
 and refused beyond ``max_points`` or the memory (:data:`POINT_BYTES` each) before anything
 is listed.
 
-Every point is the base scene with the axis values set. Every axis value is checked against
+Every point is the base scene with the axis values set. An axis naming a key or a value by
+an old spelling (``"model.method"``) is translated, with a one-line notice
+(:func:`granular_tdgl.scene.current`). Every axis value is checked against
 the scene schema here, before any point runs (:func:`granular_tdgl.scene.check_value`: type,
 choices, sign rules); a point whose values are each valid but together make an invalid scene
 (ν0 = 0.75 for the granular model) is recorded as an "error" row when it runs
@@ -39,7 +41,7 @@ import numpy as np
 
 from foundation.memory import check_memory
 
-from .scene import Scene, SceneError, check_value, load_scene, scene_from_dict
+from .scene import Scene, SceneError, check_value, current, load_scene, scene_from_dict
 
 KEEPS = ("summary", "final", "all")
 COMBINES = ("product", "zip")
@@ -254,6 +256,11 @@ def _axes(table: Any, base: Scene, combine: str, max_points: int) -> dict[str, l
         msg = '[axes] is missing or empty: give at least one axis, e.g. "model.nu0" = [0.4]'
         raise SweepError(msg)
     scene = base.to_dict()
+    spelled = {current(key, None)[0]: spec for key, spec in table.items()}  # today's spelling
+    if len(spelled) < len(table):
+        msg = f"[axes] names one key twice, by its old and its new spelling: {', '.join(table)}"
+        raise SweepError(msg)
+    table = spelled
     lengths: dict[str, int] = {}
     for key, spec in table.items():
         section, _, name = key.partition(".")
@@ -284,7 +291,10 @@ def _axes(table: Any, base: Scene, combine: str, max_points: int) -> dict[str, l
         check_memory("sweep points", size, POINT_BYTES * size, advice="shrink the axes")
     except ValueError as err:
         raise SweepError(str(err)) from None
-    axes = {key: _axis_values(key, spec) for key, spec in table.items()}
+    axes = {
+        key: [current(key, value)[1] for value in _axis_values(key, spec)]
+        for key, spec in table.items()
+    }
     for key, values in axes.items():
         for i, value in enumerate(values):
             try:
