@@ -86,7 +86,7 @@ def main(directory: Path, out: Path) -> None:
         fig,
         f"Granular 1D layering TDGL, {len(table)} runs against the homogeneous ODE",
         f"granular shear flow {figures.granular_point(e, 'swept', eps)}; "
-        f"{figures.model_name(scene.model.method)}",
+        f"{figures.model_name(scene.model.route)}",
     )
     figures.save(fig, out, dpi=120)
     print(f"wrote {out}")

@@ -207,10 +207,10 @@ def test_guard_and_lock_refuse_before_any_work(tmp_path):
         ({"domain.length": [2.0, 4.5]}, "whole number of critical wavelengths"),
         ({"domain.points": [8, 24]}, "6 points per critical wavelength; .* at least 8"),
         ({"domain.points": [7, 32]}, r"domain.points\[0\] = 7 must be even"),
-        ({"solver.method": "dop853"}, "solver.method = 'dop853' applies to the TDGL"),
+        ({"solver.scheme": "dop853"}, "solver.scheme = 'dop853' applies to the TDGL"),
         ({"equation.order": "cubic"}, "equation.order = 'cubic' applies to the TDGL"),
         ({"model.kind": "coefficients", "model.q_c": 1.0}, "needs model.kind = 'granular'"),
-        ({"box.method": "RK4"}, "box.method = 'RK4' is not one of"),
+        ({"box.scheme": "RK4"}, "box.scheme = 'RK4' is not one of"),
     ],
 )
 def test_scene_rules_of_the_shearing_box(changes, message):
@@ -219,8 +219,8 @@ def test_scene_rules_of_the_shearing_box(changes, message):
 
 
 def test_box_keys_and_the_layer_need_a_box_scene():
-    with pytest.raises(SceneError, match=r"box\.method = 'ROS2' applies to equation\.kind"):
-        scene_from_dict({"box": {"method": "ROS2"}})
+    with pytest.raises(SceneError, match=r"box\.scheme = 'ROS2' applies to equation\.kind"):
+        scene_from_dict({"box": {"scheme": "ROS2"}})
     with pytest.raises(SceneError, match="needs a shearing-box scene"):
         scene_from_dict({"initial": {"kind": "layer", "path": "x.npy"}})
 

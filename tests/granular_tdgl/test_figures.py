@@ -86,7 +86,7 @@ interval = 2.0e3
 
 HYDRO_SCENE = """
 [model]
-method = "dns"
+route = "hydro-reduction"
 [equation]
 kind = "layering"
 [domain]

@@ -258,14 +258,14 @@ def test_segments_carry_the_step_size_and_match_one_call(tmp_path):
 
 
 def test_the_default_scene_by_dop853_agrees_with_etdrk4(tmp_path):
-    """solver.method = "dop853" runs the same Fourier system with an independent integrator:
+    """solver.scheme = "dop853" runs the same Fourier system with an independent integrator:
     the final frames of the two runs agree to the tolerance's order."""
     base = default_scene()
     scenes = {
         method: dataclasses.replace(
             base,
             time=dataclasses.replace(base.time, end=2.0e4),
-            solver=dataclasses.replace(base.solver, method=method),
+            solver=dataclasses.replace(base.solver, scheme=method),
         )
         for method in ("etdrk4", "dop853")
     }

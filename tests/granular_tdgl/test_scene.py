@@ -132,12 +132,13 @@ def test_validity_bound_follows_the_largest_relative_perturbation():
     assert built.bound[1] == "validity bound: max|δvelocity u| is 0.1 of its base value"
 
 
-def test_model_method_dns_takes_the_hydrodynamic_coefficients():
-    """model.method = "dns": the equation carries hydro.tdgl_coefficients, not Table 2's."""
+def test_model_route_hydro_reduction_takes_the_hydrodynamic_coefficients():
+    """model.route = "hydro-reduction": the equation carries hydro.tdgl_coefficients, not
+    Table 2's."""
     from hydro import tdgl_coefficients
 
     data = default_scene().to_dict()
-    data["model"]["method"] = "dns"
+    data["model"]["route"] = "hydro-reduction"
     data["equation"]["kind"] = "layering"
     data["domain"] = {**data["domain"], "points": [128], "length": [8.0]}
     data["initial"] = {**data["initial"], "correlation": [0.0]}
@@ -147,7 +148,7 @@ def test_model_method_dns_takes_the_hydrodynamic_coefficients():
     assert built.eq.beta == pytest.approx(hydro.beta, rel=1e-12)
     assert built.eq.quintic == pytest.approx(0.01 * hydro.gamma, rel=1e-12)
     assert abs(built.eq.beta) < 1e-3 * abs(paper.beta)  # β of the hydrodynamics ≪ β̄
-    assert any("dns:" in note for note in built.notes)
+    assert any("hydro-reduction:" in note for note in built.notes)
 
 
 def test_the_sign_of_d1_is_said_once_and_the_same_everywhere(capsys):

@@ -35,15 +35,15 @@ def test_the_registry_names_every_scheme_once_and_is_what_the_scene_accepts():
             pass
 
     for name in scheme_names():
-        assert scene_from_dict({"solver": {"method": name}}).solver.method == name
-    with pytest.raises(SceneError, match=r"solver\.method = 'rk4' is not one of 'etdrk4', 'dop"):
-        scene_from_dict({"solver": {"method": "rk4"}})
+        assert scene_from_dict({"solver": {"scheme": name}}).solver.scheme == name
+    with pytest.raises(SceneError, match=r"solver\.scheme = 'rk4' is not one of 'etdrk4', 'dop"):
+        scene_from_dict({"solver": {"scheme": "rk4"}})
 
 
 def test_the_scene_and_the_solver_default_to_the_registrys_default():
     """One default scheme: the scene's literal and the solver's argument are the registry's."""
     assert DEFAULT == "etdrk4" and DEFAULT in SCHEMES
-    assert default_scene().solver.method == DEFAULT
+    assert default_scene().solver.scheme == DEFAULT
     eq = tdgl.LayeringTDGL(1.0, 1.0, -1.0)
     assert SpectralSolver(eq).scheme is SCHEMES[DEFAULT]
 
@@ -53,7 +53,7 @@ def test_the_resource_estimate_counts_the_arrays_the_scheme_states():
     base = default_scene()
     points = np.prod(base.domain.points)
     for name in scheme_names():
-        scene = scene_from_dict({"solver": {"method": name}})
+        scene = scene_from_dict({"solver": {"scheme": name}})
         need = resource_estimate(scene, None).parts["solver arrays"]
         assert need == (SCHEMES[name].arrays + 4) * 16 * points
     # ETDRK4's 16 cached weight sets of six arrays (issue 21: the estimate said 32)
