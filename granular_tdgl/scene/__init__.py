@@ -10,7 +10,7 @@ shearing box ``[box]``; ``equation.kind`` chooses the kind of scene: a
 
 from .base import Scene, flat, initial_path
 from .box import MIN_BOX_POINTS_PER_WAVELENGTH, Box, BoxScene, remap_period
-from .schema import RENAMED_KEYS, check_value, current, load_scene, scene_from_dict
+from .schema import check_value, current, load_scene, scene_from_dict
 from .sections import Domain, Equation, Initial, Model, Output, SceneError, Solver, Stop, Time
 from .tdgl import (
     MIN_POINTS_PER_LENGTH,
@@ -31,7 +31,7 @@ from .views import (
 
 __all__ = [
     "MIN_BOX_POINTS_PER_WAVELENGTH", "MIN_POINTS_PER_LENGTH", "QUICK_INTERVALS", "QUICK_POINTS",
-    "RENAMED_KEYS", "Box", "BoxScene", "Domain", "Equation", "Initial", "Model", "Output",
+    "Box", "BoxScene", "Domain", "Equation", "Initial", "Model", "Output",
     "Scene", "SceneError", "Solver", "Stop", "TDGLEquation", "TDGLModel", "TDGLOutput",
     "TDGLScene", "TDGLSolver", "Time", "check_value", "current", "default_scene",
     "differences", "flat", "initial_path", "load_scene", "parameter_point", "quick",

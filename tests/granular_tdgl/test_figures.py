@@ -37,8 +37,8 @@ from matplotlib.figure import Figure
 
 from granular_tdgl import cli as command_line
 from tdgl.analysis import figures
+from tests.support import ROOT
 
-ROOT = Path(__file__).resolve().parents[3]
 EXAMPLES = ROOT / "examples"
 GRANULAR = ("e = 0.99", "ν0 = 0.4", "ε = 0.01", "paper's coefficients")
 """What the title of a figure at the paper's point must say."""

@@ -86,9 +86,13 @@ def test_an_old_spelled_scene_runs_to_the_same_state(tmp_path):
 
 
 def test_sweep_axes_naming_old_keys_and_values_are_translated():
-    with pytest.warns(RenamedWarning, match="'model.method' is now 'model.route'"):
+    with pytest.warns(RenamedWarning) as notices:
         sweep = sweep_from_dict({"scene": LAYERING, "axes": {"model.method": ["analytic", "dns"]}})
     assert sweep.axes == {"model.route": ["analytic", "hydro-reduction"]}
+    assert {str(n.message) for n in notices} == {
+        "'model.method' is now 'model.route'",
+        "'dns' is now 'hydro-reduction'",
+    }
 
 
 @pytest.mark.parametrize("base", [LAYERING, SMALL], ids=["tdgl", "shearing-box"])

@@ -17,8 +17,9 @@ from coefficients import GranularShear
 from granular_tdgl import sweep_table
 from granular_tdgl.sweep_point import run_point
 from granular_tdgl.sweep_schema import load_sweep
+from tests.support import ROOT
 
-EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+EXAMPLES = ROOT / "examples"
 
 
 def example() -> ModuleType:
