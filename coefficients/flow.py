@@ -65,7 +65,7 @@ class AmplitudeCoefficients:
     d: np.ndarray
     beta: np.ndarray
     gamma: np.ndarray
-    method: str
+    route: str
 
 
 class GranularShear:
@@ -387,7 +387,7 @@ class GranularShear:
             q_c=q,
             d1=_component(mode, 0),
             d2=_component(mode, 1),
-            method=route,
+            route=route,
         )
 
 

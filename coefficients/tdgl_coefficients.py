@@ -12,11 +12,12 @@ granular physics, so that the ``tdgl`` package accepts it from any model.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 
 from foundation.checks import complex_scalar, real_scalar
+from foundation.renames import renamed
 
 
 def _zero(tau: np.ndarray | float) -> np.ndarray | float:
@@ -37,7 +38,9 @@ class TDGLCoefficients:
         q_c: the wave number the coefficients were evaluated at (NaN if not applicable).
         d1: d̄1(τ), callable and vectorised over τ (eq:all_d1); zero by default.
         d2: d̄2(τ), callable and vectorised over τ (eq:all_d2); zero by default.
-        method: which route produced the numbers ("analytic", "numeric", "integrated", ...).
+        route: which route produced the numbers ("analytic", "numeric", "integrated",
+            "hydro-reduction", ...).
+        method: the old spelling of ``route`` (a :class:`~foundation.renames.RenamedWarning`).
 
     Coefficients may be complex (complex Ginzburg–Landau models); the granular ones are real.
 
@@ -54,9 +57,13 @@ class TDGLCoefficients:
     q_c: float = float("nan")
     d1: Callable[[np.ndarray | float], np.ndarray | float] = field(default=_zero, repr=False)
     d2: Callable[[np.ndarray | float], np.ndarray | float] = field(default=_zero, repr=False)
-    method: str = "given"
+    route: str = "given"
+    method: InitVar[str | None] = None
 
-    def __post_init__(self) -> None:
+    def __post_init__(self, method: str | None) -> None:
+        if method is not None:
+            renamed("TDGLCoefficients(method=)", "TDGLCoefficients(route=)")
+            object.__setattr__(self, "route", method)
         for name in ("sigma_c", "d", "beta", "gamma"):
             value = getattr(self, name)
             if np.ndim(value) != 0:

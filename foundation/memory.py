@@ -34,8 +34,9 @@ def check_memory(
 ) -> None:
     """Refuse a size whose memory need exceeds a limit, before any of it is allocated.
 
-    Every solver estimates what a size costs it (e.g. :func:`hydro.dns.dense_memory`) and calls
-    this with the argument that sets the size, so that the refusal names it.
+    Every solver estimates what a size costs it (e.g.
+    :func:`hydro.layering_discretisation.dense_memory`) and calls this with the argument that
+    sets the size, so that the refusal names it.
 
     Args:
         name: what sets the size (an option or argument), for the message.

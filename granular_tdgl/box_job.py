@@ -251,7 +251,7 @@ class BoxJob(Job):
 
     def _options(self) -> dict[str, object]:
         scene = self.scene
-        return {"rtol": scene.solver.tolerance, "atol": scene.box.atol, "method": scene.box.scheme}
+        return {"rtol": scene.solver.tolerance, "atol": scene.box.atol, "scheme": scene.box.scheme}
 
     def create(self, path: Path) -> RunFile:
         problem, scene = self.result.problem, self.scene
@@ -393,7 +393,7 @@ def _plots(problem: BoxProblem, path: Path) -> list[Path]:
 def _summary_lines(result: BoxResult) -> list[str]:
     """The summary's head: the box, what was computed, the envelope's structure at the first
     and last frame, the paper's hybrid TDGL and the hydrodynamics in one line each."""
-    from .hydro_truth import point_line
+    from .compare.verdict import point_line
 
     p, scene = result.problem, result.problem.scene
     lines = [

@@ -91,7 +91,7 @@ def build(scene: TDGLScene, guard: Callable[[Estimate], None] | None = None) -> 
         "dt": scene.time.dt,
         "adaptive": True,
         "symbols": scene.solver.symbols,
-        "method": scene.solver.scheme,
+        "scheme": scene.solver.scheme,
     }
     if scene.solver.hybrid_tol is not None:
         options["hybrid_tol"] = scene.solver.hybrid_tol
@@ -112,7 +112,7 @@ def build(scene: TDGLScene, guard: Callable[[Estimate], None] | None = None) -> 
     if scene.model.kind == "granular":  # what the hydrodynamics says here, beside the paper
         from coefficients import GranularShear
 
-        from .hydro_truth import point_line
+        from .compare.verdict import point_line
 
         m = scene.model
         flow = GranularShear(e=m.e, nu0=m.nu0, eps=m.eps, g=m.g, transport=m.transport)

@@ -10,7 +10,7 @@ error estimate, measured against ``rtol`` times the size of the deviation from t
 state (fields weighted by their natural scales) plus ``atol`` per mode
 (:attr:`BoxStepper.error_norm`); the step is controlled by the project's one rule for a pair
 of orders (p, p − 1), :func:`foundation.stepper.step_factor` with its constants.
-:data:`METHOD` (ROS34PW2, order 3) is the default, chosen by the measurements in
+:data:`SCHEME` (ROS34PW2, order 3) is the default, chosen by the measurements in
 docs/hydro.md; ROS2 (order 2) is the alternative.
 
 After every accepted step the strain is brought back to |S| ≤ L_x/(2L_y) by a remap by the
@@ -29,13 +29,14 @@ import numpy as np
 import scipy.linalg
 
 from foundation.checks import real_scalar
+from foundation.renames import renamed
 from foundation.stepper import REACHED, Outcome, Statistics, Status, Stepper, register, step_factor
 
 from .box_discretisation import FIELDS, BoxDiscretisation
 from .rosenbrock import TABLEAUS, step
 
-METHOD = "ROS34PW2"
-"""The default Rosenbrock–W method (:data:`hydro.rosenbrock.TABLEAUS`)."""
+SCHEME = "ROS34PW2"
+"""The default Rosenbrock–W scheme (:data:`hydro.rosenbrock.TABLEAUS`)."""
 STEP_FLOOR = 1e-12
 """A step below this fraction of max(1, |target|) ends the advance as failed (the step
 collapsed)."""
@@ -103,7 +104,7 @@ class BoxStepper(Stepper):
         h: the first trial step (> 0).
         rtol: relative tolerance (of the deviation from uniform shear).
         atol: absolute tolerance (in units of the fields' natural scales, per mode).
-        method: the Rosenbrock–W method, a name of :data:`hydro.rosenbrock.TABLEAUS`.
+        scheme: the Rosenbrock–W scheme, a name of :data:`hydro.rosenbrock.TABLEAUS`.
 
     Attributes:
         statistics: steps, rejected steps, right-hand sides, block evaluations, remaps, steps
@@ -125,12 +126,12 @@ class BoxStepper(Stepper):
         h: float,
         rtol: float = 1e-6,
         atol: float = 1e-12,
-        method: str = METHOD,
+        scheme: str = SCHEME,
     ) -> None:
-        if method not in TABLEAUS:
-            msg = f"method = {method!r} is not one of {tuple(TABLEAUS)}"
+        if scheme not in TABLEAUS:
+            msg = f"scheme = {scheme!r} is not one of {tuple(TABLEAUS)}"
             raise ValueError(msg)
-        self.box, self.tableau, self.name = box, TABLEAUS[method], method
+        self.box, self.tableau, self.name = box, TABLEAUS[scheme], scheme
         self.rtol = real_scalar("rtol", rtol, positive=True)
         self.atol = real_scalar("atol", atol, positive=True)
         self.tau = real_scalar("tau", tau)
@@ -264,8 +265,9 @@ def run(
     rtol: float = 1e-6,
     atol: float = 1e-12,
     h0: float | None = None,
-    method: str = METHOD,
+    scheme: str = SCHEME,
     progress: Callable[[float], None] | None = None,
+    method: str | None = None,
 ) -> BoxRun:
     """Integrate from the primitive deviations ``initial`` (laboratory frame, τ = 0) to
     ``tau_end``, storing the fields at ``outputs`` (ascending, in [0, tau_end]); the steps
@@ -279,12 +281,16 @@ def run(
         rtol: relative tolerance (of the deviation from uniform shear).
         atol: absolute tolerance (in units of the fields' natural scales, per mode).
         h0: the first step (default 1e-4 of the span).
-        method: the Rosenbrock–W method, a name of :data:`hydro.rosenbrock.TABLEAUS`.
+        scheme: the Rosenbrock–W scheme, a name of :data:`hydro.rosenbrock.TABLEAUS`.
         progress: called with τ after every accepted step.
+        method: the old spelling of ``scheme`` (a :class:`~foundation.renames.RenamedWarning`).
 
     Returns:
         :class:`BoxRun`.
     """
+    if method is not None:
+        renamed("method=", "scheme=")
+        scheme = method
     tau_end = real_scalar("tau_end", tau_end, positive=True)
     times = np.asarray(outputs, dtype=float)
     if times.ndim != 1 or times.size == 0 or np.any(np.diff(times) < 0):
@@ -297,7 +303,7 @@ def run(
         )
         raise ValueError(msg)
     h = real_scalar("h0", h0, positive=True) if h0 is not None else 1e-4 * tau_end
-    stepper = BoxStepper(box, box.conservative(initial), h=h, rtol=rtol, atol=atol, method=method)
+    stepper = BoxStepper(box, box.conservative(initial), h=h, rtol=rtol, atol=atol, scheme=scheme)
     frames: list[dict[str, np.ndarray]] = []
     status, message = "tau_end", f"reached τ = {tau_end:.6g}"
     started = time.perf_counter()

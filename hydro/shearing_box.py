@@ -28,5 +28,5 @@ class ShearingBoxDNS(BoxDiscretisation):
     ) -> BoxRun:
         """Integrate from the primitive deviations ``initial`` (laboratory frame, τ = 0) to
         ``tau_end``, with the fields at ``outputs``: :func:`hydro.box_integrate.run` (its
-        options: ``rtol``, ``atol``, ``h0``, ``method``, ``progress``)."""
+        options: ``rtol``, ``atol``, ``h0``, ``scheme``, ``progress``)."""
         return run(self, initial, tau_end, outputs, **options)

@@ -56,7 +56,7 @@ def tdgl_coefficients(
         points: grid of the reduction (its result does not depend on it for points ≥ 10).
 
     Returns:
-        :class:`~coefficients.TDGLCoefficients` with method "hydro-reduction" or
+        :class:`~coefficients.TDGLCoefficients` with route "hydro-reduction" or
         "hydro-reduction-static" (d̄1 = d̄2 = 0: the layering geometry has no ξ).
 
     Raises:
@@ -98,7 +98,7 @@ def tdgl_coefficients(
         gamma=gamma,
         eps=dns.eps,
         q_c=dns.q,
-        method="hydro-reduction" if slaving == "dynamic" else "hydro-reduction-static",
+        route="hydro-reduction" if slaving == "dynamic" else "hydro-reduction-static",
     )
 
 

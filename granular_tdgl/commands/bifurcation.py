@@ -197,7 +197,7 @@ def main(args: argparse.Namespace) -> int:
         if len(routes) != 1:
             msg = f"--route {route!r}: a sweep takes one route, not a list"
             raise ValueError(msg)
-        method = (
+        chosen = (
             hydro_reduction_route(not args.no_progress, closure)
             if routes[0] == "hydro-reduction"
             else routes[0]
@@ -208,7 +208,7 @@ def main(args: argparse.Namespace) -> int:
             **fixed,
             g=closure.g,
             transport=closure.transport,
-            method=method,
+            route=chosen,
         )
     from tdgl.analysis.plot import plot_sweep
 

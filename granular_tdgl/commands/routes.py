@@ -78,5 +78,5 @@ def hydro_reduction_route(progress: bool, closure: Any) -> Any:
             bar.update()
         return c.sigma_c, c.d, c.beta, c.gamma
 
-    route.name = "dns"
+    route.name = "hydro-reduction"
     return route

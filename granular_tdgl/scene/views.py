@@ -19,12 +19,6 @@ QUICK_INTERVALS = 2
 """Quick mode: the run ends after this many output intervals."""
 
 
-def _figure_route(route: str) -> str:
-    """The route as :data:`tdgl.analysis.figures.MODELS` names it ("dns" for
-    "hydro-reduction")."""
-    return "dns" if route == "hydro-reduction" else route
-
-
 def default_scene() -> Scene:
     """The built-in scene: granular hybrid 2D, ν0 = 0.4, e = 0.99, ε = 0.01, seeded noise.
 
@@ -61,7 +55,7 @@ def parameter_point(scene: Scene, swept: dict[str, str] | None = None) -> str:
         if {"model.g", "model.transport"} & swept.keys():
             g, transport = swept.get("model.g", m.g), swept.get("model.transport", m.transport)
             closure = f"g = {g}, transport = {transport}"
-        model = model_name(_figure_route(m.route))
+        model = model_name(m.route)
         return f"granular shear flow {point} ({closure}): {kind}, {model}"
     quintic = (
         f"γ = {show('gamma', m.gamma)}, ε = {show('eps', m.eps)}"

@@ -40,9 +40,9 @@ MODELS = {
     "analytic": "paper's coefficients (closed forms, Table 2)",
     "numeric": "paper's coefficients (LAPACK route)",
     "integrated": "paper's coefficients (integrated route)",
-    "dns": "hydrodynamic coefficients (hydro.tdgl_coefficients)",
+    "hydro-reduction": "hydrodynamic coefficients (hydro.tdgl_coefficients)",
 }
-"""The model behind a granular figure, by coefficient route (``model.method``)."""
+"""The model behind a granular figure, by coefficient route (``model.route``)."""
 
 FAR = 1e3
 """A stop or cap more than this factor beyond the data is named in the legend, not drawn."""
@@ -106,9 +106,9 @@ def new_figure(width: float, height: float) -> Figure:
     return fig
 
 
-def model_name(method: str) -> str:
+def model_name(route: str) -> str:
     """The model of a granular figure for a coefficient route (see :data:`MODELS`)."""
-    return MODELS[method]
+    return MODELS[route]
 
 
 def _value(value: float | str) -> str:

@@ -24,8 +24,8 @@ _DESCRIPTIONS = {
 
 def coefficient_symbols(sweep: GranularSweep) -> tuple[str, str, str]:
     """The symbols of β, γ, d of a granular sweep's route: the paper's β̄, γ̄, d̄, or the
-    hydrodynamics' β, γ, d (route "dns")."""
-    if getattr(sweep, "method", "analytic") == "dns":
+    hydrodynamics' β, γ, d (route "hydro-reduction")."""
+    if getattr(sweep, "route", "analytic") == "hydro-reduction":
         return "β (hydrodynamic)", "γ (hydrodynamic)", "d (hydrodynamic)"
     return "β̄", "γ̄", "d̄"
 
@@ -128,9 +128,12 @@ def _granular_lines(sweep: GranularSweep) -> list[str]:
     where = ", ".join(f"{name} = {_fmt(v)}" for v in onset) if onset.size else "none in range"
     lines = [f"onset σ_c = 0 (r2 = 0): {where}"]
     b, g, d = coefficient_symbols(sweep)
-    routes = {"analytic": "Table 2's closed forms", "numeric": "the paper's definitions, LAPACK",
-              "dns": "the hydrodynamics' own reduction (hydro.tdgl_coefficients)"}  # fmt: skip
-    lines.append(f"coefficients: {routes.get(sweep.method, sweep.method)}")
+    routes = {
+        "analytic": "Table 2's closed forms",
+        "numeric": "the paper's definitions, LAPACK",
+        "hydro-reduction": "the hydrodynamics' own reduction (hydro.tdgl_coefficients)",
+    }
+    lines.append(f"coefficients: {routes.get(sweep.route, sweep.route)}")
     if np.any(sweep.unstable):
         lines.append(
             f"where unstable: σ_c ∈ {_range(sweep.sigma_c)}, q_c ∈ {_range(sweep.q_c)}, "

@@ -39,6 +39,7 @@ import numpy as np
 from coefficients.closure import Closure
 from foundation.checks import positive_array, real_array
 from foundation.memory import MEMORY_FRACTION, available_memory
+from foundation.renames import renamed
 
 from .roots import crossings, runs, sign_changes
 from .steady import CLASSES, classify, steady_states
@@ -131,8 +132,9 @@ class GranularSweep:
         stable_fourier: stability to every Fourier mode e^{ikζ} as well, shape (n, 3);
             differs from ``stable`` only where d̄ < 0 (anti-diffusion, ill-posed TDGL).
         folds: the saddle-nodes met along the sweep.
-        method: the coefficient route ("analytic", "numeric", or the ``name`` of a callable
-            route, e.g. "dns": then d, beta, gamma are the hydrodynamics' d, β, γ).
+        route: the coefficient route ("analytic", "numeric", or the ``name`` of a callable
+            route, e.g. "hydro-reduction": then d, beta, gamma are the hydrodynamics' d, β,
+            γ).
         closure: the constitutive closure (:class:`coefficients.Closure`; the paper's by
             default).
     """
@@ -154,7 +156,7 @@ class GranularSweep:
     stable: np.ndarray
     stable_fourier: np.ndarray
     folds: tuple[Fold, ...]
-    method: str = "analytic"
+    route: str = "analytic"
     closure: Closure = field(default_factory=Closure)
 
     @property
@@ -256,7 +258,7 @@ def evaluate(
     e: np.ndarray,
     eps: np.ndarray,
     closure: Closure,
-    method: str | Route = "analytic",
+    route: str | Route = "analytic",
 ) -> GranularSweep:
     """Coefficients, classes and branches at the 1-D parameter points (nu0[i], e[i], eps[i])."""
     from coefficients import GranularShear
@@ -272,13 +274,13 @@ def evaluate(
     q_c = np.broadcast_to(flow.q_c_where_unstable, shape).astype(float)
     # amplitude() needs a finite q > 0 everywhere: any placeholder where stable, masked below.
     names = ("sigma_c", "d", "beta", "gamma")
-    if callable(method):
+    if callable(route):
         values = np.full((4, *shape), np.nan)
         for i in np.flatnonzero(unstable):
-            values[:, i] = method(float(e[i]), float(nu0[i]), float(eps[i]), float(q_c[i]))
+            values[:, i] = route(float(e[i]), float(nu0[i]), float(eps[i]), float(q_c[i]))
         sigma_c, d, beta, gamma = values
     else:
-        coeffs = flow.amplitude(method, np.where(unstable, q_c, 1.0))
+        coeffs = flow.amplitude(route, np.where(unstable, q_c, 1.0))
         sigma_c, d, beta, gamma = (
             np.where(unstable, np.broadcast_to(getattr(coeffs, n), shape), np.nan) for n in names
         )
@@ -318,7 +320,7 @@ def evaluate(
         stable=stable,
         stable_fourier=stable_fourier,
         folds=_folds(x, disc, s_fold),
-        method=getattr(method, "name", "custom") if callable(method) else method,
+        route=getattr(route, "name", "custom") if callable(route) else route,
         closure=closure,
     )
 
@@ -332,8 +334,9 @@ def granular_sweep(
     eps: float = 0.01,
     g: str | Callable[..., object] = "henderson",
     kappa_form: str = "table",
-    method: str | Route = "analytic",
+    route: str | Route = "analytic",
     transport: str = "paper",
+    method: str | Route | None = None,
 ) -> GranularSweep:
     """Sweep one granular parameter with the others fixed, fully vectorised.
 
@@ -346,11 +349,12 @@ def granular_sweep(
         g: radial distribution function, as for :class:`coefficients.GranularShear`.
         kappa_form: ``"table"`` or ``"appendix"``, as for :class:`~coefficients.GranularShear`.
         transport: ``"paper"`` or ``"garzo-dufty"``, as for :class:`~coefficients.GranularShear`.
-        method: the coefficient route: ``"analytic"`` (Table 2's closed forms, default),
+        route: the coefficient route: ``"analytic"`` (Table 2's closed forms, default),
             ``"numeric"`` (the definitions with LAPACK eigenvectors), or a :data:`Route`
             called at every point where the layering mode is unstable (the hydrodynamics' own
             coefficients come from the application layer this way: this layer does not
             import :mod:`hydro`).
+        method: the old spelling of ``route`` (a :class:`~foundation.renames.RenamedWarning`).
 
     Returns:
         A :class:`GranularSweep`.
@@ -368,11 +372,14 @@ def granular_sweep(
         raise ValueError(msg)
     point = {"nu0": nu0, "e": e, "eps": eps, parameter: x}
     full = {k: np.broadcast_to(real_array(k, v), x.shape).copy() for k, v in point.items()}
-    if not callable(method) and method not in ("analytic", "numeric"):
-        msg = f"method = {method!r} is not 'analytic', 'numeric' or a callable route"
+    if method is not None:
+        renamed("granular_sweep(method=)", "granular_sweep(route=)")
+        route = method
+    if not callable(route) and route not in ("analytic", "numeric"):
+        msg = f"route = {route!r} is not 'analytic', 'numeric' or a callable route"
         raise ValueError(msg)
     closure = Closure(g, transport, kappa_form)
-    return evaluate(parameter, full["nu0"], full["e"], full["eps"], closure, method)
+    return evaluate(parameter, full["nu0"], full["e"], full["eps"], closure, route)
 
 
 def generic_sweep(

@@ -88,7 +88,7 @@ def test_dns_fit_equals_the_reduction(nu0):
 def test_tdgl_coefficients_from_the_hydrodynamics():
     flow = GranularShear(nu0=0.4, **PAPER)
     c = tdgl_coefficients(flow)
-    assert isinstance(c, TDGLCoefficients) and c.method == "hydro-reduction"
+    assert isinstance(c, TDGLCoefficients) and c.route == "hydro-reduction"
     assert abs(c.sigma_c / float(flow.growth_rate(flow.q_c, "numeric")) - 1) < 1e-6
     # d = −σ''/2 of the LAPACK growth rate (an independent route to the curvature)
     q, h = float(flow.q_c), 1e-3

@@ -161,8 +161,8 @@ def test_bad_inputs_name_the_parameter():
         run(box, {"nu": np.zeros((8, 8))}, 1.0, [1.0])
     with pytest.raises(ValueError, match="outputs"):
         run(box, {}, 1.0, [2.0])
-    with pytest.raises(ValueError, match="method"):
-        run(box, {}, 1.0, [1.0], method="euler")
+    with pytest.raises(ValueError, match="scheme"):
+        run(box, {}, 1.0, [1.0], scheme="euler")
 
 
 def test_an_initial_area_fraction_at_the_pole_of_g_is_refused():
