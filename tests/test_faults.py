@@ -1,4 +1,4 @@
-"""The fault-injection suite (benchmarks/faults.py): each bad input or fault, through the real
+"""The fault-injection suite (tests/faults/): each bad input or fault, through the real
 command line where it is the entry point, ends in a clear error or a correct result, and no run
 is lost or damaged. Also: random scenes, valid or not, never end in a traceback."""
 
@@ -11,9 +11,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from benchmarks import faults
 from granular_tdgl import problem, resources
 from granular_tdgl.scene import SceneError, scene_from_dict
+from tests import faults
 
 
 @pytest.mark.parametrize("case", faults.CASES, ids=[c.name for c in faults.CASES])
