@@ -1,10 +1,10 @@
-"""Where an ETDRK4 step's time goes besides its FFTs (issue 12: step time ≤ 1.5× its FFTs).
+"""Where an ETDRK4 step's time goes besides its FFTs (target: step time ≤ 1.5× its FFTs).
 
 Run: ``python -m benchmarks.step_overhead [--scenes cba] [--rounds 5]``.
 
 Per scene of :mod:`work_precision` (full size: (c) and (b) at 256², (a) at 2048 points), warm:
 
-* the whole run's step time against its FFTs, timed as ``work_precision.fft_time_ratio`` does
+* the whole run's step time against its FFTs, timed as ``work_precision.runs.fft_time_ratio`` does
   (the run's FFT count, the solver's own, of transform pairs by the same backend, right after
   each run; median ratio of the rounds);
 * the run's time split by what it calls: φ-weights (``_weights``), trial steps, the rest
@@ -29,8 +29,9 @@ from tdgl.core.kernels import flat
 from tdgl.core.stepping.etdrk4 import ETDRK4
 from tdgl.core.transforms import Transforms
 
-from . import work_precision as wp
 from .report import machine
+from .work_precision.runs import run_etdrk4
+from .work_precision.scenes import make_scenes
 
 
 class Split:
@@ -78,7 +79,7 @@ def best(fn, repeats: int = 50) -> float:
 
 
 def fft_seconds(data: np.ndarray, count: int, real: bool) -> float:
-    """Wall time of ``count`` FFTs as ``work_precision.fft_time_ratio`` times them."""
+    """Wall time of ``count`` FFTs as ``work_precision.runs.fft_time_ratio`` times them."""
     pair = Transforms(data.shape, real)
     x = np.ascontiguousarray(data.real if real else data)
     start = time.perf_counter()
@@ -127,17 +128,17 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=5)
     args = parser.parse_args()
     print(f"machine: {machine()}")
-    scenes = wp.make_scenes(False)
+    scenes = make_scenes(False)
     for key in args.scenes:
         scene = scenes[key]
         state = scene.state()
-        wp.run_etdrk4(scene, state, 1e-6, "spectral", 1)  # warm (numba cache, scipy plans)
-        _, _, info = wp.run_etdrk4(scene, state, 1e-6, "spectral", 1)
+        run_etdrk4(scene, state, 1e-6, "spectral", 1)  # warm (numba cache, scipy plans)
+        _, _, info = run_etdrk4(scene, state, 1e-6, "spectral", 1)
         count, steps = info["transforms"], info["steps"] + info["steps_rejected"]
         rows = []
         for _ in range(args.rounds):
             with Split() as split:
-                run_s, _, _ = wp.run_etdrk4(scene, state, 1e-6, "spectral", 1)
+                run_s, _, _ = run_etdrk4(scene, state, 1e-6, "spectral", 1)
             fft_s = fft_seconds(state.data, count, info["arithmetic"].startswith("real"))
             rows.append((run_s, fft_s, dict(split.seconds)))
         ratios = [r / f for r, f, _ in rows]

@@ -1,15 +1,15 @@
-"""The default solver of two source trees side by side on the work-precision scenes (issue 21).
+"""The default solver of two source trees side by side on the work-precision scenes.
 
 Run: ``python -m benchmarks.tree_compare [--quick] [--old REF] [--repeats N]``.
 
-Issue 21 asks for no loss on any existing benchmark row. The generated tables come from one
-run on a shared machine, whose load moved by up to 2× between the runs of issue 12 and 21, so
-that their absolute times cannot be compared; this script measures the old against the new
+The question: does a change lose speed on any existing benchmark row? The generated tables
+come from runs on a shared machine, whose load moves by up to 2× between runs, so that their
+absolute times cannot be compared; this script measures the old against the new
 code in one session instead: ``git archive REF`` (default ``main``) into a temporary folder,
 one persistent worker process per tree (``PYTHONPATH=<tree>``, its ``tdgl.__file__`` checked),
 each asked in turn for the same run, a discarded warm-up first, median of the repeats.
 
-The run: comparison (1) of ``benchmarks/work_precision.py``, the default method at tolerance
+The run: comparison (1) of ``benchmarks/work_precision/``, the default method at tolerance
 1e-6 on py-pde's stencil system (``symbols="stencil"``), each scene of that script, its
 initial state handed to both workers; each worker rebuilds the equation from its coefficients
 (a constant d1, d2 by value, scene (b) from ``GranularShear``), and the driver checks that
@@ -37,7 +37,7 @@ import numpy as np
 RESULT = "RESULT "
 """Prefix of a worker's answer line."""
 GRANULAR = {"e": 0.99, "nu0": 0.4, "eps": 0.01}
-"""Scene (b)'s granular parameters (``benchmarks.work_precision.granular_eq``; checked)."""
+"""Scene (b)'s granular parameters (``benchmarks.work_precision.scenes.granular_eq``; checked)."""
 
 
 # the worker: runs in either tree --------------------------------------------------------------
@@ -165,10 +165,10 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--scenes", default="abcd")
     args = parser.parse_args()
-    from . import work_precision as wp
     from .report import ROOT, machine
+    from .work_precision.scenes import make_scenes
 
-    scenes = wp.make_scenes(args.quick)
+    scenes = make_scenes(args.quick)
     print(machine())
     print(f"old: {args.old}; new: this tree; default method, tolerance 1e-6, stencil symbols")
     print("| scene | old [s] | new [s] | steps old / new | speed-up new/old | rel. L2 diff |")
