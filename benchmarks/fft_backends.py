@@ -1,4 +1,4 @@
-"""FFT backends for the spectral stepper, measured side by side in one process (issue 21).
+"""FFT backends for the spectral stepper, measured side by side in one process.
 
 Times a forward plus inverse transform pair of the shapes of the benchmark scenes (2048 points
 complex, 256² complex, 256² real-to-complex) with scipy.fft (complex: in place, with

@@ -1,7 +1,7 @@
 """ETDRK4 against DOP853 on the same Fourier system: is an automatic choice worth having?
 
-Issue 12 asks whether a higher-order explicit method should be picked automatically where the
-problem is not stiff at the requested tolerance. Both integrators advance the same
+Should a higher-order explicit method be picked automatically where the problem is not stiff
+at the requested tolerance? Both integrators advance the same
 semi-discrete system (``tdgl.solve(..., method="etdrk4" | "dop853")``: same symbols, FFTs and
 arithmetic), so the comparison isolates the time integrator. For each scene and grid the
 script times both at several tolerances (warm JIT, median of 3, one repeat above 3 s) and

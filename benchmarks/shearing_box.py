@@ -10,8 +10,8 @@ from the initial state of examples/shearing_box_2d.py (an envelope Ā of rms 10�
    and of the 2D real transforms the step makes (counted, and timed one by one on the same
    arrays: ``numpy.fft.rfftn``/``irfftn`` of one field), so the step's cost against its
    FFTs; steps and wall time per unit τ on the transient τ ∈ [0, 0.04] at rtol 10⁻⁵;
-2. how far 64² and 128² get towards τ = 10⁵ in ``--budget`` seconds (default 600, the
-   issue's ten minutes) from τ = 0 at rtol 10⁻⁵, and how long the transient τ ≤ 2 took;
+2. how far 64² and 128² get towards τ = 10⁵ in ``--budget`` seconds (default 600: ten
+   minutes) from τ = 0 at rtol 10⁻⁵, and how long the transient τ ≤ 2 took;
 3. tolerance: the envelope's rms and ξ-coherence at τ = 0.16 (the peak of the shear's
    transient amplification) at rtol 10⁻⁴, 10⁻⁵, 10⁻⁶ on 32 × 64, against rtol 10⁻⁷.
 
