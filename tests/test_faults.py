@@ -16,7 +16,10 @@ from granular_tdgl.scene import SceneError, scene_from_dict
 from tests import faults
 
 
-@pytest.mark.parametrize("case", faults.CASES, ids=[c.name for c in faults.CASES])
+@pytest.mark.parametrize(
+    "case",
+    [pytest.param(c, id=c.name, marks=[pytest.mark.slow] if c.slow else []) for c in faults.CASES],
+)
 def test_fault_case(case: faults.Case, tmp_path: Path) -> None:
     outcome = faults.run_case(case, tmp_path)
     assert outcome.passed, outcome.detail
@@ -69,6 +72,7 @@ scenes = st.dictionaries(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenes)
 def test_random_scenes_never_end_in_a_traceback(data: dict) -> None:

@@ -78,6 +78,8 @@ class Case:
     kind: str
     name: str
     run: Callable[[Path], Outcome]
+    slow: bool = False
+    """Over about 5 s (several command-line processes or whole runs): a test of the slow tier."""
 
 
 def cli(*args: str, cwd: Path, timeout: float = 180.0) -> subprocess.CompletedProcess:
