@@ -96,6 +96,7 @@ def test_bad_input_is_one_line_naming_the_option(args, words, tmp_path, capsys):
     assert code == 2 and words in err and err.count("\n") == 1 and "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_ctrl_c_keeps_the_rows_computed_and_draws_them(tmp_path):
     out = tmp_path / "d"
     command = [sys.executable, "-m", "granular_tdgl.console", "bifurcation", "--model", "hydro"]

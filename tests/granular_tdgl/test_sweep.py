@@ -91,6 +91,7 @@ def rows(path: Path) -> int:
     return max(0, len(path.read_text().splitlines()) - 1)
 
 
+@pytest.mark.slow
 def test_two_workers_equal_one_worker_and_each_row_equals_a_single_run(tmp_path: Path) -> None:
     path = write_sweep(tmp_path, '"model.nu0" = [0.4, 0.5, 0.6]', end=2.0e4)
     spec = load_sweep(path)
@@ -116,6 +117,7 @@ def test_two_workers_equal_one_worker_and_each_row_equals_a_single_run(tmp_path:
         assert row["mean_amplitude"] == pytest.approx(np.abs(last).mean(), rel=1e-12)
 
 
+@pytest.mark.slow
 def test_seed_axis_sets_the_seed_and_bad_points_are_error_rows(tmp_path: Path) -> None:
     path = write_sweep(tmp_path, '"model.nu0" = [0.4, 0.75]\n"initial.seed" = [3, 4]')
     table = sweep(load_sweep(path), tmp_path / "out", workers=1, progress=False)
@@ -232,6 +234,7 @@ def test_a_huge_count_is_refused_from_the_counts_before_any_axis_is_built(
         assert time.perf_counter() - started < 1.0
 
 
+@pytest.mark.slow
 def test_ctrl_c_exits_130_and_resume_runs_only_the_missing_points(tmp_path: Path) -> None:
     path = write_sweep(tmp_path, '"initial.seed" = ' + str(list(range(16))), end=4.0e4)
     out, table = tmp_path / "out", tmp_path / "out" / "sweep.csv"
@@ -269,6 +272,7 @@ if __name__ == "__main__":
 """
 
 
+@pytest.mark.slow
 def test_a_script_without_the_main_guard_fails_clearly_and_leaves_no_sweep(
     tmp_path: Path,
 ) -> None:
@@ -302,6 +306,7 @@ def test_a_script_without_the_main_guard_fails_clearly_and_leaves_no_sweep(
 
 
 @pytest.mark.parametrize("where", ["new/out", "existing"])
+@pytest.mark.slow
 def test_a_failed_scheduler_connection_leaves_the_folder_as_found(
     tmp_path: Path,
     monkeypatch: pytest.MonkeyPatch,
@@ -354,6 +359,7 @@ def test_a_sweep_json_without_a_table_is_no_sweep(tmp_path: Path) -> None:
     assert json.loads((out / sweeps.SPEC).read_text())["identity"] == load_sweep(path).identity
 
 
+@pytest.mark.slow
 def test_a_worker_killed_mid_sweep_loses_and_duplicates_nothing(tmp_path: Path) -> None:
     path = write_sweep(
         tmp_path, '"model.nu0" = [0.4, 0.45, 0.5]\n"initial.seed" = ' + str(list(range(12))),

@@ -59,6 +59,7 @@ def test_the_homogeneous_prediction_equals_integrating_the_ode(nu0: float) -> No
     assert example().homogeneous_time(nu0, 1e-3, 0.5, 0.99, 0.01) == pytest.approx(expected, 1e-6)
 
 
+@pytest.mark.slow
 def test_the_example_figure_is_drawn_from_a_table(tmp_path: Path) -> None:
     spec = load_sweep(EXAMPLES / "sweeps" / "layering_nu0.toml")
     names = sweep_table.columns(spec)

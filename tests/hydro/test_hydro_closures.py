@@ -81,6 +81,7 @@ def test_shearing_box_blocks_are_L0(closure, nu0):
 
 
 @pytest.mark.parametrize(("closure", "nu0"), POINTS, ids=IDS)
+@pytest.mark.slow
 def test_dns_fit_equals_the_reduction(closure, nu0):
     """d ln|Ā|/dτ − σ fitted against |Ā|² on a trajectory from the slow manifold."""
     dns = LayeringDNS(_flow(closure, nu0), points=16)

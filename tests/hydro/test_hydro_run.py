@@ -17,6 +17,7 @@ def dns05() -> LayeringDNS:
     return LayeringDNS(GranularShear(nu0=0.5, **PAPER), points=16)
 
 
+@pytest.mark.slow
 def test_mass_and_y_momentum_are_conserved(dns05):
     res = dns05.run(amplitude=3.0, tau_end=1000.0, outputs=3, nu_max=None)
     assert res.status == "tau_end" and abs(res.amplitude[-1]) > 3.5  # grown, nonlinear
@@ -57,6 +58,7 @@ def test_rhs_converges_exponentially_in_points():
     assert np.all(np.diff(np.log(errors)) < -3.0)
 
 
+@pytest.mark.slow
 def test_finite_amplitude_run_converges_in_points():
     flow = GranularShear(nu0=0.5, **PAPER)
     ends = {}
@@ -70,6 +72,7 @@ def test_finite_amplitude_run_converges_in_points():
     assert np.all(err24 < 1e-3 * err12)  # spectral: measured ~3e-5 per doubling
 
 
+@pytest.mark.slow
 def test_stops_at_nu_max_with_the_state_kept(dns05):
     res = dns05.run(amplitude=5.0, tau_end=1e5, nu_max=0.55)
     assert res.status == "nu_max" and "nu_max" in res.message
@@ -77,6 +80,7 @@ def test_stops_at_nu_max_with_the_state_kept(dns05):
     assert res.nu_max[-1] == res.nu.max() and not res.outside_validity
 
 
+@pytest.mark.slow
 def test_without_nu_max_the_result_is_flagged_outside_validity(dns05):
     res = dns05.run(amplitude=5.0, tau_end=1e5, nu_max=None)
     assert res.status == "steady"
@@ -87,6 +91,7 @@ def test_without_nu_max_the_result_is_flagged_outside_validity(dns05):
     assert np.argmin(res.theta) == dense and np.argmin(res.shear_rate) == dense
 
 
+@pytest.mark.slow
 def test_below_onset_an_amplitude_above_the_tdgl_threshold_decays():
     flow = GranularShear(nu0=0.3, **PAPER)
     coeffs = flow.amplitude("analytic", q=Q_REF)

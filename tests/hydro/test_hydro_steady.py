@@ -69,6 +69,7 @@ def test_branch_folds_below_onset_and_its_upper_part_is_stable(branch):
     assert not any(p.stable for p in before)
 
 
+@pytest.mark.slow
 def test_stable_branch_at_nu0_04_is_the_dns_end_state(branch):
     _, points = branch
     end = points[-1]  # solved at ν0 = 0.4 exactly
@@ -81,6 +82,7 @@ def test_stable_branch_at_nu0_04_is_the_dns_end_state(branch):
 
 
 @pytest.mark.parametrize("which", ["upper", "lower"])
+@pytest.mark.slow
 def test_leading_eigenvalue_is_the_rate_of_a_small_perturbation_in_the_dns(branch, which):
     b, points = branch
     if which == "upper":
@@ -107,6 +109,7 @@ def test_leading_eigenvalue_is_the_rate_of_a_small_perturbation_in_the_dns(branc
     assert rate == pytest.approx(leading.real, rel=1e-2)
 
 
+@pytest.mark.slow
 def test_hysteresis_between_fold_and_onset(box):
     """Between fold and onset the saddle (lower branch) separates the stable band from the
     stable uniform state; below the fold a band decays. N = 16 (fold within 2e-6 of N = 32)."""
@@ -140,6 +143,7 @@ def test_hysteresis_between_fold_and_onset(box):
     assert abs(res.amplitude[0]) > 10 and abs(res.amplitude[-1]) < 1e-2 * abs(res.amplitude[0])
 
 
+@pytest.mark.slow
 def test_fold_location_converges_spectrally_in_points(box):
     folds = []
     for points in (16, 24, 32):
@@ -149,6 +153,7 @@ def test_fold_location_converges_spectrally_in_points(box):
     assert abs(folds[1] - folds[2]) < 1e-2 * abs(folds[0] - folds[2])
 
 
+@pytest.mark.slow
 def test_two_layers_repeat_the_one_layer_state_and_are_unstable_to_coarsening(branch, box):
     _, points = branch
     two = LayerBranch(Setting(E, 0.4, EPS, 2 * box, points=2 * N, mode=2), "nu0", (0.3, 0.4))
@@ -183,6 +188,7 @@ def test_a_continuation_too_large_for_the_memory_is_refused_naming_points(box):
         LayerBranch(setting, "nu0", (0.3, 0.6))
 
 
+@pytest.mark.slow
 def test_a_branch_through_a_dns_end_state_finds_the_same_fold(box):
     """From a DNS end state (not from the onset), continued down in ν0: the same fold."""
     setting = Setting(E, 0.4, EPS, box, points=16)

@@ -55,6 +55,7 @@ def _x_independent(dns: LayeringDNS, z: np.ndarray, nx: int, box: ShearingBoxDNS
         ("nu", "u", "w", "theta"), values, strict=True)}  # fmt: skip
 
 
+@pytest.mark.slow
 def test_x_independent_data_is_the_layering_dns_through_the_dense_layer():
     n = 24
     dns = LayeringDNS(FLOW, points=n)

@@ -44,6 +44,7 @@ def test_homogeneous_fold_of_the_cubic_quintic_equation():
         assert leading == pytest.approx(closed[0], abs=1e-9)
 
 
+@pytest.mark.slow
 def test_plane_wave_branch_matches_closed_form_and_bloch_spectrum():
     beta, d, k = -1.0, 1.0, 0.5
     problem = PeriodicProblem(beta, d=d, length=8 * np.pi, n=48)

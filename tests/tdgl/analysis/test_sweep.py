@@ -107,6 +107,7 @@ def test_modules_and_handler_do_not_import_pde():
         assert "pde" not in _imported_top_level_names(textwrap.dedent(source))
 
 
+@pytest.mark.slow
 def test_memory_estimate_bounds_the_measured_peak(tmp_path):
     """tracemalloc sees numpy's buffers: the estimate must cover sweep + CSV + figure."""
     from tdgl.analysis import plot, table

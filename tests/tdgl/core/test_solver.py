@@ -45,6 +45,7 @@ def test_registered_solver_with_storage_tracker():
     assert info["phi_reused"] > 0
 
 
+@pytest.mark.slow
 def test_agrees_with_py_pde_runge_kutta():
     """The same PDE class and stencils: py-pde's adaptive explicit RK vs ETDRK4 (stencil)."""
     eq = tdgl.LayeringTDGL(0.5 + 0.1j, 0.2 + 0.05j, -1 + 0.3j, gamma=-0.2, eps=0.5)

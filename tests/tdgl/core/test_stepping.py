@@ -60,6 +60,7 @@ def test_the_resource_estimate_counts_the_arrays_the_scheme_states():
     assert SCHEMES["etdrk4"].arrays == 6 * 16 + 16
 
 
+@pytest.mark.slow
 def test_etd35_has_order_five_on_time_dependent_hybrid_terms():
     eq, state = _order_problem()
     reference = tdgl.solve(eq, state, 1.0, dt=1 / 256, hybrid_cutoff=math.inf).data
@@ -75,6 +76,7 @@ def test_etd35_has_order_five_on_time_dependent_hybrid_terms():
     assert order >= 4.8, (order, errors)  # measured 5.0
 
 
+@pytest.mark.slow
 def test_lawson8_has_order_eight_on_time_dependent_hybrid_terms():
     """Fixed steps h = 1, 1/2, 1/4 over τ = 0…4 against ETD(3,5) at h = 1/64 (a different
     scheme: its error there is below 1e-13); measured order 7.75."""
