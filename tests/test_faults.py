@@ -1,4 +1,4 @@
-"""The fault-injection suite (benchmarks/faults.py): each bad input or fault, through the real
+"""The fault-injection suite (tests/faults/): each bad input or fault, through the real
 command line where it is the entry point, ends in a clear error or a correct result, and no run
 is lost or damaged. Also: random scenes, valid or not, never end in a traceback."""
 
@@ -11,12 +11,15 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from benchmarks import faults
 from granular_tdgl import problem, resources
 from granular_tdgl.scene import SceneError, scene_from_dict
+from tests import faults
 
 
-@pytest.mark.parametrize("case", faults.CASES, ids=[c.name for c in faults.CASES])
+@pytest.mark.parametrize(
+    "case",
+    [pytest.param(c, id=c.name, marks=[pytest.mark.slow] if c.slow else []) for c in faults.CASES],
+)
 def test_fault_case(case: faults.Case, tmp_path: Path) -> None:
     outcome = faults.run_case(case, tmp_path)
     assert outcome.passed, outcome.detail
@@ -69,6 +72,7 @@ scenes = st.dictionaries(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenes)
 def test_random_scenes_never_end_in_a_traceback(data: dict) -> None:

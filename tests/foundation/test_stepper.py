@@ -173,7 +173,7 @@ def _box_final(method: str, steps: int) -> np.ndarray:
     x, y = box.grid()
     k = 2 * np.pi / 40.0
     initial = {"nu": 0.005 * np.cos(k * y + k * x), "u": 0.01 * np.sin(k * y)}
-    stepper = BoxStepper(box, box.conservative(initial), h=BOX_SPAN, rtol=1e10, method=method)
+    stepper = BoxStepper(box, box.conservative(initial), h=BOX_SPAN, rtol=1e10, scheme=method)
     for i in range(1, steps + 1):
         assert stepper.advance(i * BOX_SPAN / steps).reached
     assert stepper.statistics.steps == steps and stepper.statistics.rejected == 0

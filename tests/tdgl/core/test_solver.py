@@ -66,6 +66,7 @@ def test_the_old_solver_name_and_keyword_give_a_notice_and_the_same_run():
     assert old_info["solver"]["steps"] == info["solver"]["steps"]
 
 
+@pytest.mark.slow
 def test_agrees_with_py_pde_runge_kutta():
     """The same PDE class and stencils: py-pde's adaptive explicit RK vs ETDRK4 (stencil)."""
     eq = tdgl.LayeringTDGL(0.5 + 0.1j, 0.2 + 0.05j, -1 + 0.3j, gamma=-0.2, eps=0.5)
