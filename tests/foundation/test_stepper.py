@@ -162,7 +162,7 @@ BOX_SPAN = 1e-4
 
 
 @functools.cache
-def _box_final(method: str, steps: int) -> np.ndarray:
+def _box_final(scheme: str, steps: int) -> np.ndarray:
     """The spectra of a finite-amplitude box after ``steps`` equal steps over BOX_SPAN
     (targets k·h, a tolerance that accepts every step)."""
     from coefficients import GranularShear
@@ -173,7 +173,7 @@ def _box_final(method: str, steps: int) -> np.ndarray:
     x, y = box.grid()
     k = 2 * np.pi / 40.0
     initial = {"nu": 0.005 * np.cos(k * y + k * x), "u": 0.01 * np.sin(k * y)}
-    stepper = BoxStepper(box, box.conservative(initial), h=BOX_SPAN, rtol=1e10, scheme=method)
+    stepper = BoxStepper(box, box.conservative(initial), h=BOX_SPAN, rtol=1e10, scheme=scheme)
     for i in range(1, steps + 1):
         assert stepper.advance(i * BOX_SPAN / steps).reached
     assert stepper.statistics.steps == steps and stepper.statistics.rejected == 0
@@ -181,10 +181,10 @@ def _box_final(method: str, steps: int) -> np.ndarray:
 
 
 @pytest.mark.parametrize(
-    ("method", "order", "counts"), [("ROS2", 2, (8, 16, 32)), ("ROS34PW2", 3, (4, 8, 16))]
+    ("scheme", "order", "counts"), [("ROS2", 2, (8, 16, 32)), ("ROS34PW2", 3, (4, 8, 16))]
 )
-def test_each_box_method_has_its_order_through_the_contract(method, order, counts):
+def test_each_box_method_has_its_order_through_the_contract(scheme, order, counts):
     """Equal steps against ROS34PW2 at 128 steps; measured orders 1.93 and 2.98."""
     reference = _box_final("ROS34PW2", 128)
-    errors = [np.abs(_box_final(method, n) - reference).max() for n in counts]
+    errors = [np.abs(_box_final(scheme, n) - reference).max() for n in counts]
     assert _order(BOX_SPAN / np.array(counts), errors) >= order - 0.3, errors

@@ -1,11 +1,11 @@
-"""The fast cases of the stress suite (benchmarks/stress.py): each ends in a correct result
+"""The fast cases of the stress suite (tests/stress): each ends in a correct result
 or in the project's own clear error, never a NaN, a hang or a dependency's exception."""
 
 from __future__ import annotations
 
 import pytest
 
-from benchmarks import stress
+from tests import stress
 
 FAST = [
     (case, solver, fn)
