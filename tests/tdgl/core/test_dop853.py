@@ -126,7 +126,7 @@ def test_stop_amplitude_ends_with_the_state_beyond_it():
 
 def test_bad_scheme_and_fixed_steps_are_refused():
     eq = tdgl.LayeringTDGL(1.0, 0.1, -1.0)
-    names = scheme_names()  # the registry grew by "etd35" and "lawson8" in issue 21
+    names = scheme_names()
     assert names[:2] == ("etdrk4", "dop853")
     with pytest.raises(ValueError, match=re.escape(f"scheme must be one of {names}, got 'rk4'")):
         tdgl.solve(eq, uniform_1d(0.1), 1.0, scheme="rk4")

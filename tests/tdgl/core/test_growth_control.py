@@ -1,4 +1,4 @@
-"""Error control in the growth of a pattern from small noise (issue 12, scene (c) of the
+"""Error control in the growth of a pattern from small noise (scene (c) of the
 benchmarks).
 
 There N' ∝ |A|² is tiny while N ∝ e^{3σt} varies fast: the embedded estimate δ, which sees the
@@ -63,7 +63,7 @@ def test_global_error_follows_the_tolerance_through_the_growth_phase():
         result = tdgl.solve(_eq(), state, T_END, tolerance=tol)
         errors.append(np.abs(result.data.real - reference).max() / scale)
     errors = np.array(errors)
-    # before issue 12's fix: 1e-5, 1e-7, 1e-9 gave errors far above the tolerance at the tight end
+    # an error scale of max(1, max|A|) gave errors far above the tolerance at the tight end
     assert np.all(errors < tolerances), errors
     slope = np.polyfit(np.log(tolerances), np.log(errors), 1)[0]
     assert slope > 0.7, (slope, errors)

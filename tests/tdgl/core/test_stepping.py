@@ -56,7 +56,7 @@ def test_the_resource_estimate_counts_the_arrays_the_scheme_states():
         scene = scene_from_dict({"solver": {"scheme": name}})
         need = resource_estimate(scene, None).parts["solver arrays"]
         assert need == (SCHEMES[name].arrays + 4) * 16 * points
-    # ETDRK4's 16 cached weight sets of six arrays (issue 21: the estimate said 32)
+    # ETDRK4's 16 cached weight sets of six arrays
     assert SCHEMES["etdrk4"].arrays == 6 * 16 + 16
 
 
