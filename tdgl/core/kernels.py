@@ -2,7 +2,7 @@
 
 Each kernel is one pass over memory; the schemes of :mod:`tdgl.core.stepping` call them on
 views of C-contiguous arrays: the stage kernels on 2D views (rows, last axis; a 1D problem is
-one row), with φ-weights in one of three layouts (:func:`_layout`): one row per row; one row
+one row), with φ-weights in one of three layouts (:func:`layout`): one row per row; one row
 shared by every row (an operator without ξ-terms is the same in each row: at 256² its weights
 are 1/256 of the memory and stay in cache); or, for a point-symmetric operator on a full
 spectrum, the rows 0…n//2, which the other rows read mirrored; the other kernels on flat
@@ -25,7 +25,7 @@ import math
 import numba
 import numpy as np
 
-from .phi_functions import is_small, phi3_taylor_many, phi_recurrence, phi_scalar
+from .phi_functions import is_small, phi3_taylor_many, phi_recurrence
 
 
 @numba.njit(cache=True, nogil=True)
@@ -98,7 +98,7 @@ def nonlinear_max_kernel(u, beta, quintic, has_quintic, out):  # pragma: no cove
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _layout(weight_rows, rows, k):  # pragma: no cover - compiled
+def layout(weight_rows, rows, k):  # pragma: no cover - compiled
     """(data row, weight row, mirrored) of the k-th row a stage kernel visits.
 
     The weights have one row shared by every row (``weight_rows`` 1), one row per row, or the
@@ -134,7 +134,7 @@ def stage_a_kernel(e2, uh, q, fu, out, e2a):  # pragma: no cover - compiled
     itself is not needed again)."""
     rows, cols = uh.shape
     for k in range(rows):
-        r, m, mirrored = _layout(e2.shape[0], rows, k)
+        r, m, mirrored = layout(e2.shape[0], rows, k)
         e2r, qr, ur, fr, o, o2 = e2[m], q[m], uh[r], fu[r], out[r], e2a[r]
         if mirrored:
             _stage_a(e2r, ur, qr, fr, o, o2, 0, 0)
@@ -156,7 +156,7 @@ def stage_b_kernel(e2, uh, q, fa, out):  # pragma: no cover - compiled
     memory traffic than storing it in the first)."""
     rows, cols = uh.shape
     for k in range(rows):
-        r, m, mirrored = _layout(e2.shape[0], rows, k)
+        r, m, mirrored = layout(e2.shape[0], rows, k)
         e2r, qr, ur, fr, o = e2[m], q[m], uh[r], fa[r], out[r]
         if mirrored:
             _stage_b(e2r, ur, qr, fr, o, 0, 0)
@@ -177,7 +177,7 @@ def stage_c_kernel(e2a, q, fb, fu, out):  # pragma: no cover - compiled
     """out = E2·â + Q·(2F̂b − F̂u) (the third ETDRK4 stage), E2·â given."""
     rows, cols = e2a.shape
     for k in range(rows):
-        r, m, mirrored = _layout(q.shape[0], rows, k)
+        r, m, mirrored = layout(q.shape[0], rows, k)
         ar, qr, br, fr, o = e2a[r], q[m], fb[r], fu[r], out[r]
         if mirrored:
             _stage_c(ar, qr, br, fr, o, 0, 0)
@@ -198,7 +198,7 @@ def combine_kernel(e, uh, b1, fu, b2, fa, fb, b4, fc, out):  # pragma: no cover 
     """out = E·Û + b1·F̂u + b2·(F̂a + F̂b) + b4·F̂c (the ETDRK4 update)."""
     rows, cols = uh.shape
     for k in range(rows):
-        r, m, mirrored = _layout(e.shape[0], rows, k)
+        r, m, mirrored = layout(e.shape[0], rows, k)
         er, w1, w2, w4 = e[m], b1[m], b2[m], b4[m]
         ur, f, ga, gb, gc, o = uh[r], fu[r], fa[r], fb[r], fc[r], out[r]
         if mirrored:
@@ -221,7 +221,7 @@ def estimate_kernel(b4, f_new, fc):  # pragma: no cover - compiled
     one."""
     rows, cols = fc.shape
     for k in range(rows):
-        r, m, mirrored = _layout(b4.shape[0], rows, k)
+        r, m, mirrored = layout(b4.shape[0], rows, k)
         w4, f, g = b4[m], f_new[r], fc[r]
         if mirrored:
             _estimate(w4, f, g, 0, 0)
@@ -253,7 +253,7 @@ def combine_estimate_kernel(
     c1 = 2·l0, 2·l1 (the quadrature term's weight 4h(φ2 − 2φ3) is 2·b2)."""
     rows, cols = uh.shape
     for k in range(rows):
-        r, m, mirrored = _layout(e.shape[0], rows, k)
+        r, m, mirrored = layout(e.shape[0], rows, k)
         er, w1, w2, w4 = e[m], b1[m], b2[m], b4[m]
         ur, fur, ga, gb, gc, gp, o = uh[r], fu[r], fa[r], fb[r], fc[r], f_prev[r], out[r]
         if mirrored:
@@ -275,7 +275,7 @@ def estimate_final_kernel(b4, b2, c2, f_new, part):  # pragma: no cover - compil
     """part += (b4 + c2·b2)·F̂(u_{n+1}): the estimate of :func:`combine_estimate_kernel`."""
     rows, cols = part.shape
     for k in range(rows):
-        r, m, mirrored = _layout(b4.shape[0], rows, k)
+        r, m, mirrored = layout(b4.shape[0], rows, k)
         w4, w2, f, g = b4[m], b2[m], f_new[r], part[r]
         if mirrored:
             _estimate_final(w4, w2, c2, f, g, 0, 0)
@@ -429,132 +429,3 @@ def flat(x: np.ndarray) -> np.ndarray:
     if not x.flags.c_contiguous:
         raise ValueError(_NOT_CONTIGUOUS)
     return x.reshape(-1)
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def _multiply_add(o, w, x, c, j, first):  # pragma: no cover - compiled
-    """o[c] (+)= w[j]·x[c] on complex arrays viewed as interleaved floats (vectorizes)."""
-    wr, wi, xr, xi = w[2 * j], w[2 * j + 1], x[2 * c], x[2 * c + 1]
-    if first:
-        o[2 * c], o[2 * c + 1] = wr * xr - wi * xi, wr * xi + wi * xr
-    else:
-        o[2 * c] += wr * xr - wi * xi
-        o[2 * c + 1] += wr * xi + wi * xr
-
-
-@numba.njit(cache=True, nogil=True)
-def combination_kernel(ws, xs, out):  # pragma: no cover - compiled
-    """out = Σ_j ws[j]·xs[j] (element-wise), the weights in the layout of the stage kernels
-    (:func:`_layout`), the arrays 2D (rows, last axis), ``ws`` and ``xs`` tuples of equal
-    length, ``out`` none of the ``xs``: a stage or update of an exponential Runge–Kutta scheme
-    with any number of terms (:mod:`tdgl.core.stepping.etd35`), one pass over memory per term
-    on a row that stays in cache, in real arithmetic on interleaved floats."""
-    rows, cols = out.shape
-    m = len(xs)
-    weight_rows = ws[0].shape[0]
-    of = out.view(np.float64)
-    for k in range(rows):
-        r, wr, mirrored = _layout(weight_rows, rows, k)
-        o = of[r]
-        for j in range(m):
-            w, x = ws[j].view(np.float64)[wr], xs[j].view(np.float64)[r]
-            first = j == 0
-            _multiply_add(o, w, x, 0, 0, first)
-            if mirrored:
-                for c in range(1, cols):
-                    _multiply_add(o, w, x, c, cols - c, first)
-            else:
-                for c in range(1, cols):
-                    _multiply_add(o, w, x, c, c, first)
-
-
-@numba.njit(cache=True, nogil=True)
-def lawson_stage_kernel(y, k, coefficients, e, out):  # pragma: no cover - compiled
-    """out = E·(y + Σ_j coefficients[j]·k[j]) over the first len(coefficients) stages k[j]
-    (a Lawson Runge–Kutta stage: the combination in the frame of the step's start, carried to
-    the stage's node by E in the layout of :func:`_layout`); y, out 2D, k 3D (stage, rows,
-    last axis). The real combination runs on the arrays viewed as interleaved floats (numba
-    does not vectorize arithmetic on its complex values), E's complex product after it."""
-    rows, cols = out.shape
-    m = coefficients.size
-    yf, kf, of = y.view(np.float64), k.view(np.float64), out.view(np.float64)
-    for kk in range(rows):
-        r, wr, mirrored = _layout(e.shape[0], rows, kk)
-        o, w, yr = of[r], e[wr], yf[r]
-        for c in range(2 * cols):
-            o[c] = yr[c]
-        for j in range(m):
-            a = coefficients[j]
-            if a != 0.0:
-                kr = kf[j, r]
-                for c in range(2 * cols):
-                    o[c] += a * kr[c]
-        oc = out[r]
-        oc[0] *= w[0]
-        if mirrored:
-            for c in range(1, cols):
-                oc[c] *= w[cols - c]
-        else:
-            for c in range(1, cols):
-                oc[c] *= w[c]
-
-
-@numba.njit(cache=True, nogil=True)
-def lawson_error_kernel(k, e5, e3, e):  # pragma: no cover - compiled
-    """(Σ|E·Σ_j e5[j] k[j]|², Σ|E·Σ_j e3[j] k[j]|²): the squared norms of the two embedded
-    differences of DOP853 carried by E (layout of :func:`_layout`), in one pass over k (the
-    real combinations on interleaved floats, as :func:`lawson_stage_kernel`)."""
-    stages, rows, cols = k.shape
-    kf = k.view(np.float64)
-    s5 = s3 = 0.0
-    d5 = np.empty(2 * cols)
-    d3 = np.empty(2 * cols)
-    for kk in range(rows):
-        r, wr, mirrored = _layout(e.shape[0], rows, kk)
-        w = e[wr]
-        d5[:] = 0.0
-        d3[:] = 0.0
-        for j in range(stages):
-            a5, a3 = e5[j], e3[j]
-            kr = kf[j, r]
-            for c in range(2 * cols):
-                d5[c] += a5 * kr[c]
-                d3[c] += a3 * kr[c]
-        for c in range(cols):
-            wc = w[0] if c == 0 else (w[cols - c] if mirrored else w[c])
-            g = wc.real * wc.real + wc.imag * wc.imag
-            s5 += g * (d5[2 * c] * d5[2 * c] + d5[2 * c + 1] * d5[2 * c + 1])
-            s3 += g * (d3[2 * c] * d3[2 * c] + d3[2 * c + 1] * d3[2 * c + 1])
-    return s5, s3
-
-
-@numba.njit(cache=True, nogil=True)
-def etd35_weights_kernel(z, h, out):  # pragma: no cover - compiled
-    """The 30 weights of ETD(3,5) (:mod:`tdgl.core.stepping.etd35`, in the order of its
-    ``_SLOTS``) of z = hL̄ (flat), into the flat arrays of the tuple ``out``: one pass,
-    φ0…φ3 of z/4, z/2, 3z/4 and z by :func:`~tdgl.core.phi_functions.phi_scalar`."""
-    for i in range(z.size):
-        zi = z[i]
-        e14, p14, q14, _ = phi_scalar(0.25 * zi)
-        e12, p12, q12, _ = phi_scalar(0.5 * zi)
-        e34, p34, q34, _ = phi_scalar(0.75 * zi)
-        e1, p1, q1, r1 = phi_scalar(zi)
-        p14, p12, p34, p1 = h * p14, h * p12, h * p34, h * p1
-        q14, q12, q34, q1 = 2 * h * q14, 2 * h * q12, 2 * h * q34, 2 * h * q1
-        r1 = 6 * h * r1
-        a62 = 8 * p1 / 7
-        w5 = (-313 * p1 + 883 * q1 - 90 * r1) / 1350
-        out[0][i], out[1][i] = e14, p14 / 4
-        out[2][i], out[3][i], out[4][i] = e14, (p14 - q14 / 2) / 4, q14 / 8
-        out[5][i], out[6][i], out[7][i] = e12, (p12 - q12) / 2, q12 / 2
-        out[8][i], out[9][i] = e34, 3 * (p34 - 3 * q34 / 4) / 4
-        out[10][i], out[11][i], out[12][i] = -3 * p34 / 8, 3 * p34 / 8, 9 * q34 / 16
-        out[13][i], out[14][i], out[15][i] = e1, (-77 * p1 + 59 * q1) / 42, a62
-        out[16][i], out[17][i] = (111 * p1 - 87 * q1) / 28, -1.5 * a62
-        out[18][i] = (-47 * p1 + 143 * q1) / 84
-        out[19][i], out[20][i] = e1, 7 * (257 * p1 - 497 * q1 + 270 * r1) / 2700
-        out[21][i] = (1097 * p1 - 467 * q1 - 150 * r1) / 1350
-        out[22][i] = 2 * (-49 * p1 + 199 * q1 - 135 * r1) / 225
-        out[23][i], out[24][i] = w5, (509 * p1 - 2129 * q1 + 1830 * r1) / 2700
-        out[25][i], out[26][i], out[27][i] = -w5, 4 * w5, -6 * w5
-        out[28][i], out[29][i] = 4 * w5, -w5

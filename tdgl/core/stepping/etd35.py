@@ -28,9 +28,9 @@ N̂ (the next step's F1), and max|δ|; against ETDRK4's 9 it must take 1.44× fe
 
 *Weights.* Per step size 30 arrays (the weights of each stage's terms, the differences
 expanded: F2 − F3 and F2 − 3F4/2 as separate weights), from φ0…φ3 of hL̄/4, hL̄/2, 3hL̄/4
-and hL̄ in one pass (:func:`~tdgl.core.kernels.etd35_weights_kernel`), cached like ETDRK4's in
+and hL̄ in one pass (:func:`~tdgl.core.stage_kernels.etd35_weights_kernel`), cached like ETDRK4's in
 the layouts of :mod:`tdgl.core.kernels` (one shared row, the point-symmetric half); each stage
-is one :func:`~tdgl.core.kernels.combination_kernel` pass.
+is one :func:`~tdgl.core.stage_kernels.combination_kernel` pass.
 
 *References.* P. Whalen, M. Brio and J. V. Moloney, J. Comput. Phys. 280, 579 (2015);
 rkstiff's ``etd35.py`` (the same coefficients, contour-integral φ-functions; ours are
@@ -43,7 +43,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..kernels import combination_kernel, etd35_weights_kernel, max_abs, rows
+from ..kernels import max_abs, rows
+from ..stage_kernels import combination_kernel, etd35_weights_kernel
 from .contract import Trial
 from .exponential import ExponentialScheme
 

@@ -36,7 +36,8 @@ from typing import Any, NamedTuple
 import numpy as np
 from scipy.integrate import DOP853 as _TABLEAU
 
-from ..kernels import combination_kernel, lawson_error_kernel, lawson_stage_kernel, rows
+from ..kernels import rows
+from ..stage_kernels import combination_kernel, lawson_error_kernel, lawson_stage_kernel
 from .contract import Trial
 from .exponential import ExponentialScheme
 
