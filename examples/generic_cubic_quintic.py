@@ -63,7 +63,7 @@ def generic_runs(quick: bool = False, seed: int = 0) -> list[dict[str, object]]:
     rng = np.random.default_rng(seed)
     results = []
     for sigma, a0 in CASES:
-        c = TDGLCoefficients(sigma_c=sigma, d=D, beta=BETA, gamma=GAMMA, method="generic")
+        c = TDGLCoefficients(sigma_c=sigma, d=D, beta=BETA, gamma=GAMMA, route="generic")
         eq = tdgl.LayeringTDGL.from_coefficients(c)
         data = a0 * (1 + 0.01 * (rng.standard_normal(n) + 1j * rng.standard_normal(n)))
         trace: list[tuple[float, float]] = []

@@ -44,7 +44,7 @@ def coefficients(model: str) -> TDGLCoefficients:
     if model == "granular":
         return GranularShear(e=0.99, nu0=0.4, eps=0.01).tdgl("analytic")
     if model == "generic":
-        return TDGLCoefficients(sigma_c=1.0, d=1.0, beta=-1.0, gamma=0.0, method="generic")
+        return TDGLCoefficients(sigma_c=1.0, d=1.0, beta=-1.0, gamma=0.0, route="generic")
     msg = f"model = {model!r} is not 'granular' or 'generic'"
     raise ValueError(msg)
 

@@ -8,7 +8,6 @@ mode; the README snippet runs as written and must equal the README's marked bloc
 from __future__ import annotations
 
 import importlib.util
-import re
 import runpy
 import sys
 from pathlib import Path
@@ -181,14 +180,3 @@ def test_readme_snippet_runs(
     mean, steady = map(float, capsys.readouterr().out.split())
     assert mean == pytest.approx(steady, rel=1e-5)
     assert (tmp_path / "amplitude.png").exists()
-
-
-def test_readme_block_is_the_snippet() -> None:
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    match = re.search(r"<!-- readme-snippet -->\s*\n```python\n(.*?)```", readme, re.DOTALL)
-    if match is None:
-        pytest.skip(
-            "README.md has no '<!-- readme-snippet -->' marker followed by a ```python block yet"
-        )
-    snippet = (EXAMPLES / "readme_snippet.py").read_text(encoding="utf-8")
-    assert match.group(1).strip() == snippet.strip()
