@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -69,7 +70,7 @@ def block_mean(samples: np.ndarray) -> Estimate:
         err = blocks.std(ddof=1) / np.sqrt(n)
         levels.append((err, err / np.sqrt(2.0 * (n - 1)), n))
         blocks = 0.5 * (blocks[: n // 2 * 2 : 2] + blocks[1 : n // 2 * 2 : 2])
-    for (err, spread, n), (err_next, _, _) in zip(levels, levels[1:], strict=False):
+    for (err, spread, n), (err_next, _, _) in itertools.pairwise(levels):
         if abs(err_next - err) <= spread:
             return Estimate(float(x.mean()), float(err), n, True)
     err, _, n = max(levels)
