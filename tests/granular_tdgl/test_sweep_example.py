@@ -17,8 +17,9 @@ from coefficients import GranularShear
 from granular_tdgl import sweep_table
 from granular_tdgl.sweep_point import run_point
 from granular_tdgl.sweep_schema import load_sweep
+from tests.support import ROOT
 
-EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+EXAMPLES = ROOT / "examples"
 
 
 def example() -> ModuleType:
@@ -59,6 +60,7 @@ def test_the_homogeneous_prediction_equals_integrating_the_ode(nu0: float) -> No
     assert example().homogeneous_time(nu0, 1e-3, 0.5, 0.99, 0.01) == pytest.approx(expected, 1e-6)
 
 
+@pytest.mark.slow
 def test_the_example_figure_is_drawn_from_a_table(tmp_path: Path) -> None:
     spec = load_sweep(EXAMPLES / "sweeps" / "layering_nu0.toml")
     names = sweep_table.columns(spec)

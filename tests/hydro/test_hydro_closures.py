@@ -15,7 +15,7 @@ import pytest
 from coefficients import RADIAL_DISTRIBUTIONS, TRANSPORTS, Closure, GranularShear
 from coefficients.hydrodynamics import linearized_operator
 from hydro import LayeringDNS, ShearingBoxDNS, fit_cubic
-from hydro.dns import T_FACTORS
+from hydro.layering_discretisation import T_FACTORS
 from hydro.steady import Setting, summarize
 
 E, EPS = 0.99, 0.01
@@ -81,6 +81,7 @@ def test_shearing_box_blocks_are_L0(closure, nu0):
 
 
 @pytest.mark.parametrize(("closure", "nu0"), POINTS, ids=IDS)
+@pytest.mark.slow
 def test_dns_fit_equals_the_reduction(closure, nu0):
     """d ln|Ā|/dτ − σ fitted against |Ā|² on a trajectory from the slow manifold."""
     dns = LayeringDNS(_flow(closure, nu0), points=16)
