@@ -24,9 +24,9 @@ from collections.abc import Sequence
 
 from foundation.renames import RenamedWarning, one_line_notices
 
-from .commands import bifurcation, coefficients, hydro_check, run, sweep
+from .commands import bifurcation, coefficients, hydro_check, particles, run, sweep
 
-COMMANDS = (coefficients, bifurcation, run, sweep, hydro_check)
+COMMANDS = (coefficients, bifurcation, run, sweep, hydro_check, particles)
 """The command modules, in the order of the help."""
 
 

@@ -5,9 +5,9 @@ stationary (:func:`~particles.sampling.equilibrated`), and each quantity is bloc
 (:func:`~particles.sampling.block_mean`). The averages mean something only if the state is
 uniform shear: :func:`measure` flags a state whose density has a Fourier mode along x or y
 above :data:`MODE_LIMIT` (a cluster or a band) or whose mean velocity profile departs from
-the imposed one by more than :data:`FLOW_LIMIT` of the temperature (the departure counts as
-heat in ``compute temp/deform``); a flagged state is reported, never averaged into a table as
-if it were uniform.
+the imposed one, averaged over the stationary blocks, by more than :data:`FLOW_LIMIT` of the
+temperature (the departure counts as heat in ``compute temp/deform``); a flagged state is
+reported, never averaged into a table as if it were uniform.
 """
 
 from __future__ import annotations
@@ -75,7 +75,8 @@ def measure(
         raise ValueError(msg)
     temperature = block_mean(t[cut:])
     modes = np.mean([b.uniformity.density_modes for b in rest], axis=0)
-    flow = np.mean([0.5 * np.mean(b.uniformity.velocity_profile**2) for b in rest])
+    profile = np.mean([b.uniformity.velocity_profile for b in rest], axis=0)
+    flow = 0.5 * np.mean(profile**2)
     worst = np.unravel_index(np.argmax(modes), modes.shape)
     problems = []
     if modes[worst] > MODE_LIMIT:

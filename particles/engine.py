@@ -61,10 +61,14 @@ def lammps_module() -> Any:
     return lammps
 
 
-def lammps_instance() -> Any:
+def lammps_instance(threads: int = 1) -> Any:
     """A silent LAMMPS instance (no log file, no screen output) that has every style of
-    :data:`REQUIRED_STYLES`."""
-    lmp = lammps_module().lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    :data:`REQUIRED_STYLES`; with ``threads`` > 1 the OPENMP versions of the styles run on
+    that many threads."""
+    args = ["-log", "none", "-screen", "none", "-nocite"]
+    if threads > 1:
+        args += ["-pk", "omp", str(threads), "-sf", "omp"]
+    lmp = lammps_module().lammps(cmdargs=args)
     missing = [
         f"{kind} {style}" for kind, style in REQUIRED_STYLES if not lmp.has_style(kind, style)
     ]

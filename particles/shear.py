@@ -104,6 +104,7 @@ class UniformShear:
         stiffness: the spring constant k_n d²/T_s (≥ 1e3; :mod:`particles.contact`).
         aspect: L_y/L_x, the box's height over its width (> 0).
         block_strain: the strain of one block (> 0).
+        threads: OpenMP threads of LAMMPS (≥ 1).
 
     Raises:
         ValueError, TypeError: naming the argument, its value and the valid range.
@@ -119,6 +120,7 @@ class UniformShear:
         stiffness: float = 1e5,
         aspect: float = 1.0,
         block_strain: float = 0.5,
+        threads: int = 1,
     ) -> None:
         self.e = float(check_range("e", e, 0.0, 1.0, closed_high=True))
         self.nu0 = float(check_range("nu0", nu0, 0.0, 0.72, closed_high=True))
@@ -127,6 +129,7 @@ class UniformShear:
         self.stiffness = float(check_range("stiffness", stiffness, 1e3, math.inf, closed_low=True))
         self.aspect = real_scalar("aspect", aspect, positive=True)
         self.block_strain = real_scalar("block_strain", block_strain, positive=True)
+        self.threads = integer_at_least("threads", threads, 1)
         area = self.particles * math.pi / (4.0 * self.nu0)
         self.lx = math.sqrt(area / self.aspect)
         self.ly = self.aspect * self.lx
@@ -160,7 +163,7 @@ class UniformShear:
         return lattice[rng.choice(lattice.shape[0], self.particles, replace=False)]
 
     def _start(self) -> object:
-        lmp = lammps_instance()
+        lmp = lammps_instance(self.threads)
         lmp.commands_string(
             "dimension 2\nunits lj\natom_style sphere\nboundary p p p\n"
             f"region box prism 0 {self.lx!r} 0 {self.ly!r} -0.5 0.5 0 0 0\n"

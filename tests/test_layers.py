@@ -12,7 +12,9 @@ import pytest
 
 from tests.support import ROOT
 
-PACKAGES = ("foundation", "coefficients", "continuation", "hydro", "tdgl", "granular_tdgl")
+PACKAGES = (
+    "foundation", "coefficients", "continuation", "hydro", "particles", "tdgl", "granular_tdgl",
+)  # fmt: skip
 """Every top-level package of the project, bottom floor first."""
 
 MAY_IMPORT = {
@@ -20,8 +22,9 @@ MAY_IMPORT = {
     "coefficients": ("foundation",),
     "continuation": ("foundation",),
     "hydro": ("foundation", "coefficients", "continuation"),
+    "particles": ("foundation", "coefficients"),
     "tdgl": ("foundation", "coefficients", "continuation"),
-    "granular_tdgl": ("foundation", "coefficients", "continuation", "hydro", "tdgl"),
+    "granular_tdgl": ("foundation", "coefficients", "continuation", "hydro", "particles", "tdgl"),
 }
 """Per package, the project's packages it may import: the floors below it."""
 
@@ -30,6 +33,7 @@ FORBIDDEN_LIBRARIES = {
     "coefficients": ("pde", "numba"),
     "continuation": ("pde", "numba"),
     "hydro": ("pde", "numba"),
+    "particles": ("pde", "numba"),
     "tdgl/analysis": ("pde", "numba"),
 }
 """Per folder, third-party libraries its modules must not import."""
