@@ -12,9 +12,10 @@ docs/hydro.md, "The 2D question"), and the TDGL's amplitude is measured on it.
   it would be another wave), along ξ the de-aliased modes — and put on the slow manifold
   (:func:`hydro.box_amplitude.fields_from_amplitude`); with ``initial.kind = "layer"`` it is
   added as a perturbation to a given x-independent state (a :class:`hydro.LayeringDNS` one).
-* Frames are written at t_start + k·interval, where the box has been sheared by whole lengths
-  (the scene checks the interval), so that the laboratory grid is the sheared one: into
-  ``run.h5`` (:class:`~granular_tdgl.runfile.RunFile`): ``data`` = the projected envelope Ā
+* Frames are written at t_start + k·interval and at t_end, where the box has been sheared by
+  whole lengths (the scene checks the interval and the span), so that the laboratory grid is
+  the sheared one: into ``run.h5`` (:class:`~granular_tdgl.runfile.RunFile`): ``data`` = the
+  projected envelope Ā
   (:func:`hydro.box_amplitude.envelope`; py-pde's layout, so a TDGL scene can start from a
   frame with ``initial.kind = "file"``), ``fields`` = (ν − ν0, u − εy, w, θ − θ0) in the
   laboratory frame, ``spectra`` and ``strain`` (the integrator's state) and ``dt_next`` (its
@@ -93,10 +94,10 @@ class BoxProblem:
         return self.scene.time.end
 
     def output_times(self) -> list[float]:
-        """t_start + k·interval up to t_end (a whole number of intervals: the scene checks)."""
+        """t_start + k·interval below t_end, then t_end: whole remaps all (the scene checks that
+        the interval and the span are whole multiples of the remap period)."""
         t = self.scene.time
-        count = round((t.end - t.start) / t.interval)
-        return [t.start + k * t.interval for k in range(count)] + [t.end]
+        return resources.output_times(t.start, t.end, t.interval)
 
     @property
     def bound(self) -> tuple[float, str]:

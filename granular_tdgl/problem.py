@@ -25,7 +25,7 @@ from tdgl.core.stepping import SCHEMES
 from tdgl.core.wellposedness import plan_hybrid
 
 from .reconstruct import Carrier, refinement
-from .resources import Estimate, estimate, frame_count
+from .resources import Estimate, estimate, frame_count, output_times
 from .scene import MIN_POINTS_PER_LENGTH, Scene, SceneError, TDGLScene, initial_path
 
 VALIDITY_BOUND = "validity bound"
@@ -61,10 +61,7 @@ class Problem:
 
     def output_times(self) -> list[float]:
         """t_start + k·interval below t_end, then t_end: the frames, and the segment ends."""
-        interval = self.scene.time.interval
-        count = math.ceil((self.t_end - self.t_start) / interval - 1e-9)
-        times = [self.t_start + k * interval for k in range(count)]
-        return [*times, self.t_end]
+        return output_times(self.t_start, self.t_end, self.scene.time.interval)
 
 
 def build(scene: TDGLScene, guard: Callable[[Estimate], None] | None = None) -> Problem:

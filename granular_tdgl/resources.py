@@ -64,6 +64,13 @@ def frame_count(start: float, end: float, interval: float) -> float:
     return math.ceil((end - start) / interval - 1e-9) + 1.0
 
 
+def output_times(start: float, end: float, interval: float) -> list[float]:
+    """The output times of every job: start + k·interval below end, then end itself (also when
+    the interval is longer than the run), so that the last frame is always at ``end``."""
+    count = math.ceil((end - start) / interval - 1e-9)
+    return [*(start + k * interval for k in range(count)), end]
+
+
 def estimate(
     points: tuple[int, ...],
     frames: float,

@@ -144,6 +144,23 @@ def test_command_line_resume_exit_codes_and_summary(tmp_path, capsys, monkeypatc
     assert "--overwrite" in capsys.readouterr().err
 
 
+def test_the_last_frame_is_at_time_end_also_for_an_interval_longer_than_the_run(tmp_path):
+    # the frames of a run with a frame at every remap (period 0.005), the reference
+    fine = run.run(small(**{"time.end": 0.025}), out=tmp_path / "fine", progress=False,
+                   plots=False)  # fmt: skip
+    reference = frames(fine.path)
+    np.testing.assert_allclose(reference["times"], np.arange(6) * 0.005, atol=1e-15)
+    for end, interval, kept in ((0.005, 0.01, [0, 1]), (0.025, 0.01, [0, 2, 4, 5])):
+        scene = small(**{"time.end": end, "time.interval": interval})
+        result = run.run(scene, out=tmp_path / f"{end}-{interval}", progress=False, plots=False)
+        stored = frames(result.path)
+        assert result.status == "complete" and result.steps > 0
+        np.testing.assert_allclose(stored["times"], reference["times"][kept], atol=1e-15)
+        expected = reference["fields"][kept]
+        scale = np.abs(expected).max()
+        np.testing.assert_allclose(stored["fields"], expected, rtol=0, atol=1e-4 * scale)
+
+
 def test_stop_at_max_amplitude_is_the_first_frame_beyond_it(tmp_path):
     free = run.run(small(), out=tmp_path / "free", progress=False, plots=False)
     peaks = np.abs(frames(free.path)["data"]).max(axis=(1, 2))
