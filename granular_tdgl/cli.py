@@ -25,6 +25,7 @@ from collections.abc import Sequence
 from foundation.renames import RenamedWarning, one_line_notices
 
 from .commands import bifurcation, coefficients, hydro_check, particles, run, sweep
+from .commands.extras import missing_extra
 
 COMMANDS = (coefficients, bifurcation, run, sweep, hydro_check, particles)
 """The command modules, in the order of the help."""
@@ -80,6 +81,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as err:
         if os.environ.get("GRANULAR_TDGL_DEBUG"):
             raise
+        missing = missing_extra(err)
+        if missing:
+            print(f"{command}: error: {missing}", file=sys.stderr)
+            return 2
         print(
             f"{command}: internal error ({type(err).__name__}): {_one_line(err)} — please report "
             "it, with the traceback from GRANULAR_TDGL_DEBUG=1",

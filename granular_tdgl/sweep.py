@@ -118,9 +118,9 @@ def sweep(
             unreachable scheduler. Whatever ends the sweep before its first row leaves ``DIR``
             as it found it.
     """
+    require_extra()  # before the first module that imports pandas or distributed
     from . import sweep_table
 
-    require_extra()
     if _importing_main_in_a_worker():
         msg = f"sweep() was called by a worker process importing the main script: {GUARD}"
         raise SweepError(msg)

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from ..startup import interrupts_raise
+from .extras import missing_extra
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -69,6 +70,10 @@ def main(args: argparse.Namespace) -> int:
         print(f"granular-tdgl sweep: error: {err}", file=sys.stderr)
         return 2
     except Exception as err:  # one line, never a traceback (the table holds what finished)
+        missing = missing_extra(err)
+        if missing:
+            print(f"granular-tdgl sweep: error: {missing}", file=sys.stderr)
+            return 2
         print(f"granular-tdgl sweep: unexpected {type(err).__name__}: {err}", file=sys.stderr)
         return 2
     errors = int((table["status"] == "error").sum())

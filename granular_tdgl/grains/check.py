@@ -22,6 +22,7 @@ from foundation.checks import check_range, integer_at_least, real_scalar
 from foundation.memory import check_memory
 from particles import UniformShear, predict
 from particles.base_state import MIN_STATIONARY, Measurement, measure
+from particles.engine import lammps_module
 
 from ..lock import output_lock
 from .tables import BlockWriter, comparison, write_base_state, write_closures
@@ -73,6 +74,7 @@ def check(
     integer_at_least("--particles", particles, 16)
     check_memory("--particles", particles, BYTES_PER_PARTICLE * particles)
     real_scalar("--strain", strain, positive=True)
+    lammps_module()  # a missing [particles] extra is refused before OUT is made
     result = CheckResult()
     with output_lock(out):
         shear = UniformShear(e, nu0, particles=particles, seed=seed, stiffness=stiffness)
