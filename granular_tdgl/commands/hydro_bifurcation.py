@@ -90,6 +90,14 @@ def main(args: argparse.Namespace) -> int:
     if points < 8 or points % 2 or points > 1024:
         msg = f"--points {points}: must be an even integer in [8, 1024]"
         raise ValueError(msg)
+    box = values["box"]
+    if (box[0] if isinstance(box, tuple) else box) <= points - 2:  # εq = 2πm/L < π, m < N/2
+        msg = (
+            f"--box {args.box}: with --points {points} the box carries the modes m <= "
+            f"{points // 2 - 1}, whose wavelengths L/m must exceed 2 particle diameters: --box "
+            f"must exceed {points - 2} (or lower --points)"
+        )
+        raise ValueError(msg)
     modes = None
     if args.modes is not None:
         try:

@@ -32,7 +32,9 @@ from scipy.integrate import quad, solve_ivp
 from tqdm import tqdm
 
 from coefficients import GranularShear
+from coefficients.closure import Closure
 from coefficients.domain import check_wavenumber
+from coefficients.radial import NU_HEXAGONAL
 from foundation.memory import check_memory
 from hydro import (
     DNSRun,
@@ -149,6 +151,8 @@ def _main(args: argparse.Namespace) -> int:
     )
     if args.q is not None:
         check_wavenumber("--q", args.q, args.eps)
+    if args.nu_max:  # 0: never stop; values up to ν0 the library refuses, naming ν0
+        _check_nu_max(args.nu_max, closure)
     if args.points > 0:  # other values: LayeringDNS says why
         check_memory("--points", args.points, run_memory(args.points, OUTPUTS_DNS))
     q, q_note = (args.q, "given") if args.q is not None else _default_q(flow, args.e, args.eps)
@@ -162,6 +166,23 @@ def _main(args: argparse.Namespace) -> int:
             )
             raise ValueError(msg)
         return _check(args, dns, q_note)
+
+
+def _check_nu_max(nu_max: float, closure: Closure) -> None:
+    """--nu-max at most where g diverges and at most hexagonal close packing of disks."""
+    cap = min(closure.pole, NU_HEXAGONAL)
+    if not nu_max <= cap:
+        why = (
+            "hexagonal close packing of disks"
+            if cap == NU_HEXAGONAL
+            else f"where g = {closure.g_name} diverges"
+        )
+        msg = (
+            f"--nu-max {nu_max!r} is not an area fraction the DNS can reach: at most "
+            f"{cap:.4g} ({why}; the top of g's range, the default, is {closure.nu_max:g}), "
+            "or 0 to never stop"
+        )
+        raise ValueError(msg)
 
 
 def _check(args: argparse.Namespace, dns: LayeringDNS, q_note: str) -> int:

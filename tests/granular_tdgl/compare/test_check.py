@@ -81,6 +81,12 @@ def test_sizes_and_wave_numbers_are_refused_before_out_is_made(tmp_path):
         (["--points", "1000000000"], "--points = 1000000000: needs about"),
         (["--q", "1e9"], "--q = 1000000000.0 is outside the valid range [1e-06, π/ε"),
         (["--points", "7"], "--points 7"),
+        (
+            ["--nu-max", "2"],
+            "--nu-max 2.0 is not an area fraction the DNS can reach: at most 0.9069",
+        ),
+        (["--nu-max", "nan"], "--nu-max nan is not an area fraction"),
+        (["--g", "torquato", "--nu-max", "0.85"], "at most 0.82 (where g = torquato diverges"),
     ]:
         args = build_parser().parse_args(["hydro-check", *argv, "--out", str(tmp_path / "o")])
         with pytest.raises(ValueError, match=re.escape(needle)):
