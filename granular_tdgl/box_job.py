@@ -196,7 +196,7 @@ def resource_estimate(scene: BoxScene) -> resources.Estimate:
     )
     return resources.Estimate(
         int(min(sum(parts.values()), 2**62)), int(min(frames * frame, 2**62)),
-        int(min(frames, 2**62)), parts,
+        int(min(frames, 2**62)), parts, smaller="fewer domain.points",
     )  # fmt: skip
 
 
@@ -220,10 +220,19 @@ def _add_layer(
     except (OSError, ValueError, EOFError) as err:
         msg = f"initial.path: {str(path)!r} is not a readable .npy array: {err}"
         raise SceneError(msg) from None
-    if layer.shape != (4, ny) or layer.dtype.kind not in "if" or not np.all(np.isfinite(layer)):
+    if layer.shape != (4, ny) or layer.dtype.kind not in "if":
         msg = (
             f"initial.path: {str(path)!r} holds {layer.dtype} of shape {layer.shape}; a layer "
             f"is (ν, u − εy, w, θ) of shape (4, {ny}) (domain.points[1]), finite"
+        )
+        raise SceneError(msg)
+    bad = ~np.isfinite(layer)
+    if bad.any():
+        field_, point = (int(i[0]) for i in np.nonzero(bad))
+        msg = (
+            f"initial.path: {str(path)!r} holds {int(bad.sum())} non-finite values (the first "
+            f"{float(layer[field_, point])}, {FIELDS[field_]} at y index {point}); a layer must "
+            "be finite"
         )
         raise SceneError(msg)
     base = {"nu": box.nu0, "u": 0.0, "w": 0.0, "theta": box.theta0}

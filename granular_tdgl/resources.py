@@ -51,12 +51,14 @@ class Estimate:
         disk: bytes written to ``run.h5``.
         frames: the number of stored frames.
         parts: the contributions, in bytes, by name.
+        smaller: the scene keys that make the run's memory smaller (the error names them).
     """
 
     memory: int
     disk: int
     frames: int
     parts: dict[str, int]
+    smaller: str = "fewer domain.points or output.points_per_wavelength"
 
 
 def frame_count(start: float, end: float, interval: float) -> float:
@@ -122,8 +124,8 @@ def check(estimate: Estimate, out: Path, max_memory: float | None = None) -> Non
         parts = ", ".join(f"{k} {_gb(v)}" for k, v in estimate.parts.items() if v)
         msg = (
             f"the run would need about {_gb(estimate.memory)} of memory ({parts}), more than "
-            f"the limit {_gb(limit)}: use fewer domain.points or output.points_per_wavelength, "
-            "or raise the limit (--max-memory GB)"
+            f"the limit {_gb(limit)}: use {estimate.smaller}, or raise the limit "
+            "(--max-memory GB)"
         )
         raise ResourceError(msg)
     free = _free_disk(out)

@@ -205,11 +205,22 @@ def test_a_layer_plus_a_perturbation(tmp_path):
     with pytest.raises(SceneError, match=r"shape \(4, 32\)"):
         run.run(small(**{"initial.kind": "layer", "initial.path": str(tmp_path / "bad.npy")}),
                 out=tmp_path / "bad", progress=False, plots=False)  # fmt: skip
+    holed = layer.primitive(z)
+    holed[3, 5] = np.nan
+    np.save(tmp_path / "nan.npy", holed)
+    with pytest.raises(
+        SceneError, match=r"1 non-finite values \(the first nan, theta at y index 5\)"
+    ):
+        run.run(small(**{"initial.kind": "layer", "initial.path": str(tmp_path / "nan.npy")}),
+                out=tmp_path / "nan", progress=False, plots=False)  # fmt: skip
 
 
 def test_guard_and_lock_refuse_before_any_work(tmp_path):
-    with pytest.raises(ResourceError, match="memory"):
+    with pytest.raises(ResourceError, match="memory") as refused:
         run.run(small(), out=tmp_path / "big", progress=False, max_memory=1e5)
+    assert "use fewer domain.points, or" in str(refused.value)  # the keys the box has
+    with pytest.raises(SceneError, match=r"output\.points_per_wavelength"):  # which it refuses
+        scene_from_dict({**SMALL, "output": {"points_per_wavelength": 8}})
     assert not (tmp_path / "big").exists()
     with output_lock(tmp_path / "held"), pytest.raises(OutputLockedError):
         run.run(small(), out=tmp_path / "held", progress=False)
