@@ -48,7 +48,7 @@ from hydro.box_integrate import BoxStepper
 from hydro.shearing_box import FIELDS, STATE_BYTES
 
 from . import resources
-from .jobs.driver import computed_line
+from .jobs.driver import computed_line, status_line
 from .jobs.job import PLOTS, Job, JobResult, deferred_sigint
 from .problem import initial_state, lengths
 from .runfile import RunFile
@@ -420,7 +420,7 @@ def _summary_lines(result: BoxResult) -> list[str]:
             "remaps: the laboratory grid is the sheared one)",
         )
     )
-    lines.append(f"status: {result.status}: {result.stop}")
+    lines.append(status_line(result))
     storage = RunFile(result.path)
     times, _, _ = storage.history()
     dx = p.box.grid_.lengths[0] / p.box.grid_.points[0]

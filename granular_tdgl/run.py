@@ -37,7 +37,14 @@ from tdgl.core.errors import AmplitudeStop, BlowUpError
 from tdgl.core.solver import solve
 
 from . import resources
-from .jobs.driver import OutputExistsError, computed_line, drive, stored_scene, summary
+from .jobs.driver import (
+    OutputExistsError,
+    computed_line,
+    drive,
+    status_line,
+    stored_scene,
+    summary,
+)
 from .jobs.job import FILENAME, PLOTS, Job, JobResult, deferred_sigint
 from .problem import VALIDITY_BOUND, Problem, build, lengths
 from .progress import compile_status
@@ -313,7 +320,7 @@ def _summary_lines(result: RunResult) -> list[str]:
             f"Δτ = {scene.time.interval:g}",
         )
     )
-    lines.append(f"status: {result.status}: {result.stop}")
+    lines.append(status_line(result))
     if result.breakdown is not None:
         b = result.breakdown
         parts = ", ".join(

@@ -221,6 +221,14 @@ def computed_line(result: JobResult, t_start: float, work: str) -> str:
     return f"computed: {start}, {work}"
 
 
+def status_line(result: JobResult) -> str:
+    """The summary's "status:" line: the status, then why, without saying the status twice
+    ("status: stopped at τ = …", not "status: stopped: stopped at τ = …")."""
+    if result.stop.startswith(f"{result.status} "):
+        return f"status: {result.stop}"
+    return f"status: {result.status}: {result.stop}"
+
+
 def summary_tail(result: JobResult) -> list[str]:
     """The summary's last lines: what was skipped, the files, the wall time."""
     lines = ["skipped:" + ("" if result.skipped else " nothing")]

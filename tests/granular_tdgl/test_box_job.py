@@ -183,6 +183,8 @@ def test_stop_at_the_validity_bound_of_the_dns_fields(tmp_path):
     result = run.run(small(**{"stop.validity": 1e-4}), out=tmp_path, progress=False, plots=False)
     relative = result.breakdown
     assert result.status == "stopped" and "stop.validity" in result.stop
+    status = [line for line in run.summary(result).splitlines() if line.startswith("status:")]
+    assert status == [f"status: {result.stop}"] and result.stop.startswith("stopped at τ = ")
     assert max(relative[n] for n in ("nu", "u", "w", "theta")) >= 1e-4
     fields = frames(result.path)["fields"][-1]
     assert relative["nu"] == pytest.approx(np.abs(fields[0]).max() / 0.4, rel=1e-12)
