@@ -48,6 +48,7 @@ from hydro.box_integrate import BoxStepper
 from hydro.shearing_box import FIELDS, STATE_BYTES
 
 from . import resources
+from .closure_args import dissipation_line
 from .jobs.driver import computed_line, status_line
 from .jobs.job import PLOTS, Job, JobResult, deferred_sigint
 from .problem import initial_state, lengths
@@ -409,6 +410,7 @@ def _summary_lines(result: BoxResult) -> list[str]:
     lines = [
         f"scene {scene.name!r}: granular model, shearing-box DNS of eq:hy1–eq:hy4 "
         f"(Lees–Edwards, sheared Fourier modes, {scene.box.scheme})",
+        f"  {dissipation_line(scene.model.e, scene.model.eps, scene.box.dissipation)}",
     ]
     lines += [f"  {note}" for note in p.notes]
     lines.append(

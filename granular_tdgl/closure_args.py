@@ -3,7 +3,8 @@
 ``coefficients``, ``bifurcation`` (both models) and ``hydro-check`` take them; a scene names the
 closure as ``model.g`` and ``model.transport`` instead (:mod:`granular_tdgl.scene`). Building the
 parser imports nothing (the command line starts fast); :func:`closure_from` imports
-:mod:`coefficients`.
+:mod:`coefficients`. :func:`dissipation_line` says in every summary where e and ε are both
+inputs how they enter (:mod:`coefficients.dissipation`).
 """
 
 from __future__ import annotations
@@ -49,4 +50,22 @@ def closure_options(parser: argparse.ArgumentParser) -> None:
         default="paper",
         help="transport functions and dissipation: paper (Table 1 and eq:chi, default) or "
         "garzo-dufty (Garzo & Dufty 1999 for disks, their cooling rate in place of chi)",
+    )
+
+
+def dissipation_line(e: float, eps: float, dissipation: str = "paper") -> str:
+    """How e and ε enter the dissipation D_χ of eq:chi (:mod:`coefficients.dissipation`): the
+    paper's hydrodynamic limit 1 − e² = ε², or 1 − e² itself for ``"literal"``."""
+    if dissipation == "literal":
+        return (
+            f"e and eps: the dissipation is D_chi = 1-e^2 = {1 - e * e:.3g} (dissipation = "
+            f"'literal', e and eps independent), not the paper's eps^2 = {eps * eps:.3g} with "
+            "which its theta0 and TDGL are written"
+        )
+    return (
+        f"e and eps: theta0, the linear operator and the TDGL take the dissipation D_chi = "
+        f"eps^2 = {eps * eps:.3g} (the paper's limit 1-e^2 = eps^2), not 1-e^2 = {1 - e * e:.3g};"
+        " e enters the transport functions alone. The literal reading D_chi = 1-e^2 is another"
+        ' model: dissipation = "literal" of hydro (LayeringDNS, Setting), of a shearing-box '
+        "scene's box.dissipation and of coefficients.hydrodynamics"
     )

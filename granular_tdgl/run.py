@@ -37,6 +37,7 @@ from tdgl.core.errors import AmplitudeStop, BlowUpError
 from tdgl.core.solver import solve
 
 from . import resources
+from .closure_args import dissipation_line
 from .jobs.driver import (
     OutputExistsError,
     computed_line,
@@ -309,6 +310,8 @@ def _summary_lines(result: RunResult) -> list[str]:
         f"  ∂τA = {p.eq.expression}",
         f"  grid {shape} on {box} in {axes}; initial {scene.initial.kind}",
     ]
+    if scene.model.kind == "granular":
+        lines.append(f"  {dissipation_line(scene.model.e, scene.model.eps)}")
     lines += [f"  {note}" for note in p.notes]
     lines.append(
         computed_line(

@@ -14,7 +14,7 @@ TAYLOR = ("g0", "p0", "dp0", "xi0", "eta0", "deta0", "kappa0", "lambda0")
 """The Taylor coefficients of the base state, listed under θ0."""
 CONSTANTS = ("c1", "c2", "c3", "J", "r_a", "r_b", "r_c", "r2", "r4")
 """The linear operator's constants."""
-COEFFICIENTS = (("sigma_c", "sigma_c"), ("d_bar", "d"), ("beta_bar", "beta"),
+COEFFICIENTS = (("sigma_c at q", "sigma_c"), ("d_bar", "d"), ("beta_bar", "beta"),
                 ("gamma_bar", "gamma"))  # fmt: skip
 """(label, attribute) of the TDGL coefficients of a route."""
 TAUS = (0.0, 0.01, 0.1, 1.0)
@@ -36,11 +36,27 @@ def point_rows(
         ("e, nu0, eps", f"{e:g}, {nu0:g}, {eps:g}"),
         ("closure", closure.label),
         (f"theta0 ({closure.theta0_rule}, 1-e^2 = eps^2)", f"{float(flow.theta0):.6g}"),
+        (
+            "theta0 literal (1-e^2, not used)",
+            f"{float(closure.theta0_literal(nu0, e, eps)):.6g}" if e < 1 else "none (e = 1)",
+        ),
     ]
     t = flow.taylor
     rows += [(f"  {name}", f"{float(getattr(t, name)):.6g}") for name in TAYLOR]
     rows += [(name, f"{float(getattr(flow, name)):.6g}") for name in CONSTANTS]
     return rows
+
+
+def closure_notes(closure: Any, nu0: float) -> list[str]:
+    """What the closure means at ν0 beyond its label (one line each, maybe none)."""
+    from coefficients.radial import NU_FREEZING
+
+    if closure.g_name == "torquato" and nu0 <= NU_FREEZING:
+        return [
+            f"g = torquato is Henderson's g (eq:radial) for nu <= {NU_FREEZING:g}: at nu0 = "
+            f"{nu0:g} these are the numbers of --g henderson"
+        ]
+    return []
 
 
 def route_table(routes: dict[str, Any]) -> list[str]:

@@ -9,8 +9,13 @@ from __future__ import annotations
 
 import argparse
 
-from ..closure_args import closure_from, closure_options
-from .coefficient_table import format_rows, point_rows, route_table
+from ..closure_args import closure_from, closure_options, dissipation_line
+from .coefficient_table import (
+    closure_notes,
+    format_rows,
+    point_rows,
+    route_table,
+)
 from .routes import add_route_option, coefficients_at, parse_routes, route_text
 
 DEFAULT_ROUTES = "analytic,numeric"
@@ -86,19 +91,29 @@ def main(args: argparse.Namespace) -> int:
     if args.q is not None:
         check_wavenumber("--q", args.q, args.eps)
     rows = point_rows(flow, closure, (args.e, args.nu0, args.eps))
+    notes = [dissipation_line(args.e, args.eps), *closure_notes(closure, args.nu0)]
+    sigma_c = None
     try:
         q_c = f"{float(flow.q_c):.6g} / {float(flow.q_c_numeric):.6g}"
+        sigma_c = (
+            f"{float(flow.sigma_c):.6g} at q_c / "
+            f"{float(flow.growth_rate(float(flow.q_c_numeric))):.6g} at its own q_c"
+        )
     except NoCriticalWavenumberError as err:
         if args.q is None:
             print(format_rows(rows))
+            print("\n".join(notes))
             print(f"\n{err.reason}. Pass --q Q for the TDGL coefficients at a chosen wave number.")
             return 0
         q_c = "none (the layering mode is stable here)"
     rows.append(("q_c closed form / LAPACK", q_c))
+    if sigma_c is not None:
+        rows.append(("sigma_c closed form / LAPACK", sigma_c))
     q = float(flow.q_c) if args.q is None else args.q
     rows.append(("coefficients evaluated at q", f"{q:.6g}"))
     routes = {r: coefficients_at(flow, r, q) for r in parse_routes(text)}
     print(format_rows(rows))
+    print("\n".join(notes))
     print()
     print("\n".join(route_table(routes)))
     analytic = routes["analytic"] if "analytic" in routes else flow.tdgl("analytic", q=q)

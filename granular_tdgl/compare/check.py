@@ -47,7 +47,7 @@ from hydro import (
 from hydro.fit import MIN_SAMPLES
 from hydro.integrate import run_memory
 
-from ..closure_args import closure_from
+from ..closure_args import closure_from, dissipation_line
 from ..lock import output_lock
 from ..reconstruct import Carrier
 from ..scene import Stop
@@ -308,6 +308,8 @@ def _table(args, q, q_note, dns, lc, run, fit, paper, lapack, tdgls, reduced) ->
         f"Box: one wavelength 2π/(εq), q = {q:.6g} ({q_note}), L = {dns.grid.length:.5g}"
         f" diameters, N = {dns.points}; χ ∝ ε² (paper's convention); Ā(0) = {args.amplitude:g}"
         f" on the slow manifold. Closure: {dns.closure.label}.",
+        "",
+        dissipation_line(args.e, args.eps) + ".",
         "",
         "| quantity | route | value |",
         "|---|---|---|",

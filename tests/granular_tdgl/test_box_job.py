@@ -136,6 +136,8 @@ def test_command_line_resume_exit_codes_and_summary(tmp_path, capsys, monkeypatc
     assert cli.main(["run", "--resume", "--out", str(out), "--no-progress"]) == 0
     text = capsys.readouterr().out
     assert "status: complete" in text and "resumed at τ = 0.005" in text
+    assert "  e and eps: theta0, the linear operator and the TDGL take the dissipation D_chi = " \
+        "eps^2 = 0.0001" in text  # fmt: skip
     for line in ("paper (hybrid TDGL", "this DNS:", "hydrodynamics (its reduction"):
         assert sum(row.startswith(line) for row in text.splitlines()) == 1, line
     for plot in run.PLOTS:

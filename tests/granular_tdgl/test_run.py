@@ -100,6 +100,9 @@ def test_breakdown_is_reported_and_stored(tmp_path):
     assert max(v for k, v in b.items() if k not in ("tau", "max_amplitude")) >= 0.1
     np.testing.assert_array_equal(data[-1], segmented_reference(result.problem))
     text = run.summary(result)
+    e_and_eps = [r for r in text.splitlines() if r.startswith("  e and eps: ")]
+    assert len(e_and_eps) == 1 and "D_chi = eps^2 = 0.0001" in e_and_eps[0]
+    assert f"not 1-e^2 = {1 - 0.99**2:.3g}" in e_and_eps[0]
     assert "validity bound (a field 10 % off its base value; not hydro-check's nonlinear " in text
     assert f"departure, the growth rate 10 % off σ): τ = {b['tau']:.6g}" in text
     assert "weak nonlinearity" not in text

@@ -38,6 +38,7 @@ def test_command_writes_the_table_and_figures(tmp_path):
     assert f"{float(flow.growth_rate(flow.q_c, 'numeric')):.6e}" in table
     assert f"{float(flow.amplitude('analytic').beta):.6e}" in table
     assert "nu_max" in table  # the run stopped at the top of g's range
+    assert "D_chi = eps^2 = 0.0001 (the paper's limit 1-e^2 = eps^2), not 1-e^2 = 0.0199" in table
     phi = np.real(flow.eigenvectors(flow.q_c, "analytic").right)
     scales = (0.5, float(flow.theta0) ** 0.5, float(flow.theta0) ** 0.5, float(flow.theta0))
     worst = max(abs(v) / s for v, s in zip(phi, scales, strict=True))
