@@ -396,3 +396,21 @@ def test_a_failing_block_fails_and_its_prints_are_recorded(tmp_path: Path) -> No
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == "1 2\n0.33\n0.33\n0.667\n"
     assert problems == ["line 10 prints '0.667', its comment states 0.666"]
+
+
+def test_what_the_docs_say_of_defaults_and_arrays_is_what_the_code_does() -> None:
+    import inspect
+
+    import numpy as np
+
+    from coefficients import GranularShear, hydrodynamics
+
+    hydro_md = " ".join((ROOT / "docs" / "hydro.md").read_text().split())
+    for function in (hydrodynamics.jacobian_blocks, hydrodynamics.linearized_operator):
+        default = inspect.signature(function).parameters["dissipation"].default
+        assert f'`coefficients.hydrodynamics` defaults to `"{default}"`' in hydro_md
+    library_md = " ".join((ROOT / "docs" / "library.md").read_text().split())
+    assert "Everything is vectorised" not in library_md
+    with pytest.raises(ValueError, match="one parameter point"):
+        GranularShear(0.99, np.array([0.4, 0.5]), 0.01).tdgl()
+    assert "`flow.tdgl()` (with d̄1(τ), d̄2(τ)) takes one parameter point" in library_md
