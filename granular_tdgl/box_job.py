@@ -12,9 +12,10 @@ docs/hydro.md, "The 2D question"), and the TDGL's amplitude is measured on it.
   it would be another wave), along ξ the de-aliased modes — and put on the slow manifold
   (:func:`hydro.box_amplitude.fields_from_amplitude`); with ``initial.kind = "layer"`` it is
   added as a perturbation to a given x-independent state (a :class:`hydro.LayeringDNS` one).
-* Frames are written at t_start + k·interval, where the box has been sheared by whole lengths
-  (the scene checks the interval), so that the laboratory grid is the sheared one: into
-  ``run.h5`` (:class:`~granular_tdgl.runfile.RunFile`): ``data`` = the projected envelope Ā
+* Frames are written at t_start + k·interval and at t_end, where the box has been sheared by
+  whole lengths (the scene checks the interval and the span), so that the laboratory grid is
+  the sheared one: into ``run.h5`` (:class:`~granular_tdgl.runfile.RunFile`): ``data`` = the
+  projected envelope Ā
   (:func:`hydro.box_amplitude.envelope`; py-pde's layout, so a TDGL scene can start from a
   frame with ``initial.kind = "file"``), ``fields`` = (ν − ν0, u − εy, w, θ − θ0) in the
   laboratory frame, ``spectra`` and ``strain`` (the integrator's state) and ``dt_next`` (its
@@ -47,7 +48,8 @@ from hydro.box_integrate import BoxStepper
 from hydro.shearing_box import FIELDS, STATE_BYTES
 
 from . import resources
-from .jobs.driver import computed_line
+from .closure_args import dissipation_line
+from .jobs.driver import computed_line, status_line
 from .jobs.job import PLOTS, Job, JobResult, deferred_sigint
 from .problem import initial_state, lengths
 from .runfile import RunFile
@@ -93,10 +95,10 @@ class BoxProblem:
         return self.scene.time.end
 
     def output_times(self) -> list[float]:
-        """t_start + k·interval up to t_end (a whole number of intervals: the scene checks)."""
+        """t_start + k·interval below t_end, then t_end: whole remaps all (the scene checks that
+        the interval and the span are whole multiples of the remap period)."""
         t = self.scene.time
-        count = round((t.end - t.start) / t.interval)
-        return [t.start + k * t.interval for k in range(count)] + [t.end]
+        return resources.output_times(t.start, t.end, t.interval)
 
     @property
     def bound(self) -> tuple[float, str]:
@@ -195,7 +197,7 @@ def resource_estimate(scene: BoxScene) -> resources.Estimate:
     )
     return resources.Estimate(
         int(min(sum(parts.values()), 2**62)), int(min(frames * frame, 2**62)),
-        int(min(frames, 2**62)), parts,
+        int(min(frames, 2**62)), parts, smaller="fewer domain.points",
     )  # fmt: skip
 
 
@@ -219,10 +221,19 @@ def _add_layer(
     except (OSError, ValueError, EOFError) as err:
         msg = f"initial.path: {str(path)!r} is not a readable .npy array: {err}"
         raise SceneError(msg) from None
-    if layer.shape != (4, ny) or layer.dtype.kind not in "if" or not np.all(np.isfinite(layer)):
+    if layer.shape != (4, ny) or layer.dtype.kind not in "if":
         msg = (
             f"initial.path: {str(path)!r} holds {layer.dtype} of shape {layer.shape}; a layer "
             f"is (ν, u − εy, w, θ) of shape (4, {ny}) (domain.points[1]), finite"
+        )
+        raise SceneError(msg)
+    bad = ~np.isfinite(layer)
+    if bad.any():
+        field_, point = (int(i[0]) for i in np.nonzero(bad))
+        msg = (
+            f"initial.path: {str(path)!r} holds {int(bad.sum())} non-finite values (the first "
+            f"{float(layer[field_, point])}, {FIELDS[field_]} at y index {point}); a layer must "
+            "be finite"
         )
         raise SceneError(msg)
     base = {"nu": box.nu0, "u": 0.0, "w": 0.0, "theta": box.theta0}
@@ -399,6 +410,7 @@ def _summary_lines(result: BoxResult) -> list[str]:
     lines = [
         f"scene {scene.name!r}: granular model, shearing-box DNS of eq:hy1–eq:hy4 "
         f"(Lees–Edwards, sheared Fourier modes, {scene.box.scheme})",
+        f"  {dissipation_line(scene.model.e, scene.model.eps, scene.box.dissipation)}",
     ]
     lines += [f"  {note}" for note in p.notes]
     lines.append(
@@ -410,7 +422,7 @@ def _summary_lines(result: BoxResult) -> list[str]:
             "remaps: the laboratory grid is the sheared one)",
         )
     )
-    lines.append(f"status: {result.status}: {result.stop}")
+    lines.append(status_line(result))
     storage = RunFile(result.path)
     times, _, _ = storage.history()
     dx = p.box.grid_.lengths[0] / p.box.grid_.points[0]

@@ -51,17 +51,26 @@ class Estimate:
         disk: bytes written to ``run.h5``.
         frames: the number of stored frames.
         parts: the contributions, in bytes, by name.
+        smaller: the scene keys that make the run's memory smaller (the error names them).
     """
 
     memory: int
     disk: int
     frames: int
     parts: dict[str, int]
+    smaller: str = "fewer domain.points or output.points_per_wavelength"
 
 
 def frame_count(start: float, end: float, interval: float) -> float:
     """Frames of a run: the initial one, one per interval, and the end (a float: may be huge)."""
     return math.ceil((end - start) / interval - 1e-9) + 1.0
+
+
+def output_times(start: float, end: float, interval: float) -> list[float]:
+    """The output times of every job: start + k·interval below end, then end itself (also when
+    the interval is longer than the run), so that the last frame is always at ``end``."""
+    count = math.ceil((end - start) / interval - 1e-9)
+    return [*(start + k * interval for k in range(count)), end]
 
 
 def estimate(
@@ -115,8 +124,8 @@ def check(estimate: Estimate, out: Path, max_memory: float | None = None) -> Non
         parts = ", ".join(f"{k} {_gb(v)}" for k, v in estimate.parts.items() if v)
         msg = (
             f"the run would need about {_gb(estimate.memory)} of memory ({parts}), more than "
-            f"the limit {_gb(limit)}: use fewer domain.points or output.points_per_wavelength, "
-            "or raise the limit (--max-memory GB)"
+            f"the limit {_gb(limit)}: use {estimate.smaller}, or raise the limit "
+            "(--max-memory GB)"
         )
         raise ResourceError(msg)
     free = _free_disk(out)

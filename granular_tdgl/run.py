@@ -37,7 +37,15 @@ from tdgl.core.errors import AmplitudeStop, BlowUpError
 from tdgl.core.solver import solve
 
 from . import resources
-from .jobs.driver import OutputExistsError, computed_line, drive, stored_scene, summary
+from .closure_args import dissipation_line
+from .jobs.driver import (
+    OutputExistsError,
+    computed_line,
+    drive,
+    status_line,
+    stored_scene,
+    summary,
+)
 from .jobs.job import FILENAME, PLOTS, Job, JobResult, deferred_sigint
 from .problem import VALIDITY_BOUND, Problem, build, lengths
 from .progress import compile_status
@@ -302,6 +310,8 @@ def _summary_lines(result: RunResult) -> list[str]:
         f"  ∂τA = {p.eq.expression}",
         f"  grid {shape} on {box} in {axes}; initial {scene.initial.kind}",
     ]
+    if scene.model.kind == "granular":
+        lines.append(f"  {dissipation_line(scene.model.e, scene.model.eps)}")
     lines += [f"  {note}" for note in p.notes]
     lines.append(
         computed_line(
@@ -313,7 +323,7 @@ def _summary_lines(result: RunResult) -> list[str]:
             f"Δτ = {scene.time.interval:g}",
         )
     )
-    lines.append(f"status: {result.status}: {result.stop}")
+    lines.append(status_line(result))
     if result.breakdown is not None:
         b = result.breakdown
         parts = ", ".join(

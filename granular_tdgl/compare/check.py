@@ -32,7 +32,9 @@ from scipy.integrate import quad, solve_ivp
 from tqdm import tqdm
 
 from coefficients import GranularShear
+from coefficients.closure import Closure
 from coefficients.domain import check_wavenumber
+from coefficients.radial import NU_HEXAGONAL
 from foundation.memory import check_memory
 from hydro import (
     DNSRun,
@@ -45,7 +47,7 @@ from hydro import (
 from hydro.fit import MIN_SAMPLES
 from hydro.integrate import run_memory
 
-from ..closure_args import closure_from
+from ..closure_args import closure_from, dissipation_line
 from ..lock import output_lock
 from ..reconstruct import Carrier
 from ..scene import Stop
@@ -149,6 +151,8 @@ def _main(args: argparse.Namespace) -> int:
     )
     if args.q is not None:
         check_wavenumber("--q", args.q, args.eps)
+    if args.nu_max:  # 0: never stop; values up to ν0 the library refuses, naming ν0
+        _check_nu_max(args.nu_max, closure)
     if args.points > 0:  # other values: LayeringDNS says why
         check_memory("--points", args.points, run_memory(args.points, OUTPUTS_DNS))
     q, q_note = (args.q, "given") if args.q is not None else _default_q(flow, args.e, args.eps)
@@ -162,6 +166,23 @@ def _main(args: argparse.Namespace) -> int:
             )
             raise ValueError(msg)
         return _check(args, dns, q_note)
+
+
+def _check_nu_max(nu_max: float, closure: Closure) -> None:
+    """--nu-max at most where g diverges and at most hexagonal close packing of disks."""
+    cap = min(closure.pole, NU_HEXAGONAL)
+    if not nu_max <= cap:
+        why = (
+            "hexagonal close packing of disks"
+            if cap == NU_HEXAGONAL
+            else f"where g = {closure.g_name} diverges"
+        )
+        msg = (
+            f"--nu-max {nu_max!r} is not an area fraction the DNS can reach: at most "
+            f"{cap:.4g} ({why}; the top of g's range, the default, is {closure.nu_max:g}), "
+            "or 0 to never stop"
+        )
+        raise ValueError(msg)
 
 
 def _check(args: argparse.Namespace, dns: LayeringDNS, q_note: str) -> int:
@@ -287,6 +308,8 @@ def _table(args, q, q_note, dns, lc, run, fit, paper, lapack, tdgls, reduced) ->
         f"Box: one wavelength 2π/(εq), q = {q:.6g} ({q_note}), L = {dns.grid.length:.5g}"
         f" diameters, N = {dns.points}; χ ∝ ε² (paper's convention); Ā(0) = {args.amplitude:g}"
         f" on the slow manifold. Closure: {dns.closure.label}.",
+        "",
+        dissipation_line(args.e, args.eps) + ".",
         "",
         "| quantity | route | value |",
         "|---|---|---|",

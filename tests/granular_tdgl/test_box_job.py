@@ -136,12 +136,31 @@ def test_command_line_resume_exit_codes_and_summary(tmp_path, capsys, monkeypatc
     assert cli.main(["run", "--resume", "--out", str(out), "--no-progress"]) == 0
     text = capsys.readouterr().out
     assert "status: complete" in text and "resumed at τ = 0.005" in text
+    assert "  e and eps: theta0, the linear operator and the TDGL take the dissipation D_chi = " \
+        "eps^2 = 0.0001" in text  # fmt: skip
     for line in ("paper (hybrid TDGL", "this DNS:", "hydrodynamics (its reduction"):
         assert sum(row.startswith(line) for row in text.splitlines()) == 1, line
     for plot in run.PLOTS:
         assert (out / plot).stat().st_size > 0
     assert cli.main(["run", str(scene), "--out", str(out), "--no-progress"]) == 2
     assert "--overwrite" in capsys.readouterr().err
+
+
+def test_the_last_frame_is_at_time_end_also_for_an_interval_longer_than_the_run(tmp_path):
+    # the frames of a run with a frame at every remap (period 0.005), the reference
+    fine = run.run(small(**{"time.end": 0.025}), out=tmp_path / "fine", progress=False,
+                   plots=False)  # fmt: skip
+    reference = frames(fine.path)
+    np.testing.assert_allclose(reference["times"], np.arange(6) * 0.005, atol=1e-15)
+    for end, interval, kept in ((0.005, 0.01, [0, 1]), (0.025, 0.01, [0, 2, 4, 5])):
+        scene = small(**{"time.end": end, "time.interval": interval})
+        result = run.run(scene, out=tmp_path / f"{end}-{interval}", progress=False, plots=False)
+        stored = frames(result.path)
+        assert result.status == "complete" and result.steps > 0
+        np.testing.assert_allclose(stored["times"], reference["times"][kept], atol=1e-15)
+        expected = reference["fields"][kept]
+        scale = np.abs(expected).max()
+        np.testing.assert_allclose(stored["fields"], expected, rtol=0, atol=1e-4 * scale)
 
 
 def test_stop_at_max_amplitude_is_the_first_frame_beyond_it(tmp_path):
@@ -166,6 +185,8 @@ def test_stop_at_the_validity_bound_of_the_dns_fields(tmp_path):
     result = run.run(small(**{"stop.validity": 1e-4}), out=tmp_path, progress=False, plots=False)
     relative = result.breakdown
     assert result.status == "stopped" and "stop.validity" in result.stop
+    status = [line for line in run.summary(result).splitlines() if line.startswith("status:")]
+    assert status == [f"status: {result.stop}"] and result.stop.startswith("stopped at τ = ")
     assert max(relative[n] for n in ("nu", "u", "w", "theta")) >= 1e-4
     fields = frames(result.path)["fields"][-1]
     assert relative["nu"] == pytest.approx(np.abs(fields[0]).max() / 0.4, rel=1e-12)
@@ -188,11 +209,22 @@ def test_a_layer_plus_a_perturbation(tmp_path):
     with pytest.raises(SceneError, match=r"shape \(4, 32\)"):
         run.run(small(**{"initial.kind": "layer", "initial.path": str(tmp_path / "bad.npy")}),
                 out=tmp_path / "bad", progress=False, plots=False)  # fmt: skip
+    holed = layer.primitive(z)
+    holed[3, 5] = np.nan
+    np.save(tmp_path / "nan.npy", holed)
+    with pytest.raises(
+        SceneError, match=r"1 non-finite values \(the first nan, theta at y index 5\)"
+    ):
+        run.run(small(**{"initial.kind": "layer", "initial.path": str(tmp_path / "nan.npy")}),
+                out=tmp_path / "nan", progress=False, plots=False)  # fmt: skip
 
 
 def test_guard_and_lock_refuse_before_any_work(tmp_path):
-    with pytest.raises(ResourceError, match="memory"):
+    with pytest.raises(ResourceError, match="memory") as refused:
         run.run(small(), out=tmp_path / "big", progress=False, max_memory=1e5)
+    assert "use fewer domain.points, or" in str(refused.value)  # the keys the box has
+    with pytest.raises(SceneError, match=r"output\.points_per_wavelength"):  # which it refuses
+        scene_from_dict({**SMALL, "output": {"points_per_wavelength": 8}})
     assert not (tmp_path / "big").exists()
     with output_lock(tmp_path / "held"), pytest.raises(OutputLockedError):
         run.run(small(), out=tmp_path / "held", progress=False)

@@ -38,6 +38,7 @@ def test_command_writes_the_table_and_figures(tmp_path):
     assert f"{float(flow.growth_rate(flow.q_c, 'numeric')):.6e}" in table
     assert f"{float(flow.amplitude('analytic').beta):.6e}" in table
     assert "nu_max" in table  # the run stopped at the top of g's range
+    assert "D_chi = eps^2 = 0.0001 (the paper's limit 1-e^2 = eps^2), not 1-e^2 = 0.0199" in table
     phi = np.real(flow.eigenvectors(flow.q_c, "analytic").right)
     scales = (0.5, float(flow.theta0) ** 0.5, float(flow.theta0) ** 0.5, float(flow.theta0))
     worst = max(abs(v) / s for v, s in zip(phi, scales, strict=True))
@@ -81,6 +82,12 @@ def test_sizes_and_wave_numbers_are_refused_before_out_is_made(tmp_path):
         (["--points", "1000000000"], "--points = 1000000000: needs about"),
         (["--q", "1e9"], "--q = 1000000000.0 is outside the valid range [1e-06, π/ε"),
         (["--points", "7"], "--points 7"),
+        (
+            ["--nu-max", "2"],
+            "--nu-max 2.0 is not an area fraction the DNS can reach: at most 0.9069",
+        ),
+        (["--nu-max", "nan"], "--nu-max nan is not an area fraction"),
+        (["--g", "torquato", "--nu-max", "0.85"], "at most 0.82 (where g = torquato diverges"),
     ]:
         args = build_parser().parse_args(["hydro-check", *argv, "--out", str(tmp_path / "o")])
         with pytest.raises(ValueError, match=re.escape(needle)):
