@@ -7,18 +7,20 @@ mode: to leading order the primitive deviations are
 
 with φ̄ the unit right eigenvector of 𝓛0(0, k) (ν-component > 0) and T = diag(1, i, i, 1), as in
 :mod:`hydro.layering_discretisation`. In two dimensions the envelope's ξ-structure puts the
-density wave on modes (k_x, k_y) with k_x ≠ 0, whose own layering eigenvector is not φ̄ (at
-k_x = 0.1k the frozen block's leading eigenvalue is already 10⁵ times σ_c: shear-driven,
-non-modal). So
-:func:`fields_from_amplitude` gives every Fourier mode of the density wave
-ε^{1/2}[Ā T_ν φ̄_ν e^{iky} + c.c.] the eigenvector of its own block on the layering branch
-(:func:`layering_modes`) — the slow manifold to linear order, no sound waves excited — and
-:func:`envelope` takes the layering component of every mode with the matching left
-eigenvector, keeps the carrier's band k_y ∈ (k/2, 3k/2) (no mean mode, no second harmonic)
-and removes the carrier. At k_x = 0 both reduce to φ̄, φ̃ of the 1D DNS
-(:meth:`hydro.dns.LayeringDNS.amplitude`; tests/hydro/test_shearing_box.py). The box must hold
-a whole number M ≥ 1 of carrier wavelengths, L_y = 2πM/k; Ā varies along ζ only on the modes
-|j| < M/2 the band keeps.
+density wave on modes (k_x, k_y) with k_x ≠ 0. :func:`fields_from_amplitude` gives each of its
+Fourier modes the layering eigenvector of the k_x = 0 block at the same k_y
+(:func:`layering_modes`): the field the TDGL itself describes, Ā(ξ, ζ) times the 1D layering
+mode, so that the DNS and the TDGL start from the same state. The frozen block 𝓛0(k_x, k_y)
+of a mode with k_x ≠ 0 is no substitute: the operator of a sheared mode depends on time
+(k_y(t) = k_y0 − εtk_x), and its frozen leading eigenvalue, +9 to +33 per unit τ at the
+8λ × 4λ box's modes (or a complex pair), is not a layering rate (σ_c ≈ 10⁻⁴); started on its
+eigenvector a mode's density grows ×34 before it decays, against ×3 from the k_x = 0 vector
+or a pure density (tests/hydro/test_sheared_modes_linear.py). :func:`envelope` takes the
+layering component of every mode with the matching left eigenvector, keeps the carrier's band
+k_y ∈ (k/2, 3k/2) (no mean mode, no second harmonic) and removes the carrier. At k_x = 0 both
+reduce to φ̄, φ̃ of the 1D DNS (:meth:`hydro.dns.LayeringDNS.amplitude`;
+tests/hydro/test_shearing_box.py). The box must hold a whole number M ≥ 1 of carrier
+wavelengths, L_y = 2πM/k; Ā varies along ζ only on the modes |j| < M/2 the band keeps.
 """
 
 from __future__ import annotations
@@ -55,10 +57,9 @@ def fields_from_amplitude(box: BoxDiscretisation, amplitude: np.ndarray, q: floa
     (N_x, N_y)) on the carrier k = εq, on the slow manifold to linear order.
 
     The density deviation is ε^{1/2}[Ā T_ν φ̄_ν e^{iky} + c.c.] (module docstring); each of its
-    Fourier modes k = (k_x, k_y) carries the eigenvector of the mode's block 𝓛0(k_x, k_y) on
-    the layering branch (:func:`layering_modes`), not φ̄ of k_x = 0: the envelope's
-    ξ-structure then starts without the sound waves that φ̄ would excite at k_x ≠ 0 (at
-    k_x = 0 the two are the same vector)."""
+    Fourier modes k = (k_x, k_y) carries the layering eigenvector of the k_x = 0 block
+    𝓛0(0, k_y) (:func:`layering_modes`), the TDGL's own carrier: Ā times the 1D layering
+    mode. The modes k_y = 0 carry nothing (there is no layering mode at k_y = 0)."""
     amplitude = np.asarray(amplitude, dtype=complex)
     if amplitude.shape != tuple(box.grid_.points) or not np.all(np.isfinite(amplitude)):
         msg = f"amplitude must be finite with shape {tuple(box.grid_.points)}"
@@ -92,21 +93,22 @@ def envelope(box: BoxDiscretisation, fields: dict[str, np.ndarray], q: float) ->
 
 @lru_cache(maxsize=8)
 def layering_modes(box: BoxDiscretisation) -> tuple[np.ndarray, np.ndarray]:
-    """The right and left eigenvectors of every mode's block 𝓛0(k_x, k_y)
-    (:meth:`BoxDiscretisation.blocks` at zero strain, conservative variables) on the layering
-    branch — the eigenvalue of largest real part, as in :class:`~hydro.dns.LayeringDNS` —
-    the right one scaled to a unit density component, the left one to left·right = 1; zero
-    for the mean mode. Each of shape (4, N_x//2 + 1, N_y), read-only (cached per box: a batched
-    eigen-decomposition of every block, which each projection would otherwise repeat)."""
-    lam, vectors = np.linalg.eig(box.blocks(0.0))
+    """The right and left layering eigenvectors of every mode: those of the k_x = 0 block
+    𝓛0(0, k_y) (:meth:`BoxDiscretisation.blocks` at zero strain, conservative variables) at
+    the mode's k_y, for every k_x (module docstring) — the eigenvalue of largest real part, as
+    in :class:`~hydro.dns.LayeringDNS` —, the right one scaled to a unit density component,
+    the left one to left·right = 1; zero at k_y = 0. Each of shape (4, N_x//2 + 1, N_y),
+    read-only (cached per box)."""
+    lam, vectors = np.linalg.eig(box.blocks(0.0)[0])
     branch = np.argmax(lam.real, axis=-1)[..., None, None]
     right = np.take_along_axis(vectors, branch, axis=-1)[..., 0]
     left = np.take_along_axis(np.linalg.inv(vectors), np.swapaxes(branch, -1, -2), axis=-2)
     density = right[..., :1]
     right, left = right / density, left[..., 0, :] * density
-    right[0, 0] = left[0, 0] = 0.0
-    right, left = np.moveaxis(right, -1, 0), np.moveaxis(left, -1, 0)
-    right.flags.writeable = left.flags.writeable = False
+    right[0] = left[0] = 0.0
+    shape = (4, box.grid_.points[0] // 2 + 1, box.grid_.points[1])
+    right = np.broadcast_to(np.moveaxis(right, -1, 0)[:, None, :], shape)
+    left = np.broadcast_to(np.moveaxis(left, -1, 0)[:, None, :], shape)
     return right, left
 
 
