@@ -4,7 +4,7 @@
 
 At e = 0.99, ν0 = 0.4, ε = 0.01 in a box of 8λ × 4λ (λ the closed-form critical wavelength),
 from the initial state of examples/shearing_box_2d.py (an envelope Ā of rms 10⁻² with
-ξ-structure, on the slow manifold), ROS34PW2:
+ξ-structure, on the layering carrier), ROS34PW2:
 
 1. per grid N_x × N_y (32², 64², 128²): the wall time of one right-hand side, of one step,
    and of the 2D real transforms the step makes (counted, and timed one by one on the same
@@ -12,8 +12,9 @@ from the initial state of examples/shearing_box_2d.py (an envelope Ā of rms 10�
    FFTs; steps and wall time per unit τ on the transient τ ∈ [0, 0.04] at rtol 10⁻⁵;
 2. how far 64² and 128² get towards τ = 10⁵ in ``--budget`` seconds (default 600: ten
    minutes) from τ = 0 at rtol 10⁻⁵, and how long the transient τ ≤ 2 took;
-3. tolerance: the envelope's rms and ξ-coherence at τ = 0.16 (the peak of the shear's
-   transient amplification) at rtol 10⁻⁴, 10⁻⁵, 10⁻⁶ on 32 × 64, against rtol 10⁻⁷.
+3. tolerance: the envelope's rms and ξ-coherence at τ = 0.16 (the shear's transient: k_x ≠ 0
+   modes in the opposite window of the band) at rtol 10⁻⁴, 10⁻⁵, 10⁻⁶ on 32 × 64, against
+   rtol 10⁻⁷.
 
 Writes ``shearing_box_generated.md`` into docs/ (``--quick``: 32² only, a 20 s budget, into
 ./benchmark-out). BLAS threads are pinned to 1.

@@ -9,7 +9,7 @@ one critical wavelength λ along both axes and kept in the envelope's band acros
 (x along the flow, y across):
 
 * the shearing-box DNS (:class:`hydro.ShearingBoxDNS`, 32 × 64 modes, ROS34PW2 at
-  rtol 10⁻⁵), started on the slow manifold (:func:`hydro.box_amplitude.fields_from_amplitude`)
+  rtol 10⁻⁵), started on the layering carrier (:func:`hydro.box_amplitude.fields_from_amplitude`)
   and projected back onto the layering mode (:func:`hydro.box_amplitude.envelope`) at the
   times the box has been sheared by whole lengths (τ = n·ε L_x/L_y);
 * the hybrid TDGL eq:hybrid_GL5_red with the paper's coefficients (Table tab:TDGL_constants,

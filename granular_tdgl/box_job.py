@@ -9,7 +9,7 @@ docs/hydro.md, "The 2D question"), and the TDGL's amplitude is measured on it.
   ``domain.points`` modes. The initial amplitude Ā(ξ, ζ) is the one a TDGL scene of the same
   ``initial`` section starts from, on the same grid (index for index), kept in the band the
   box can carry it in — along ζ |k_ζ| < q_c/2 (the envelope's band about the carrier; wider,
-  it would be another wave), along ξ the de-aliased modes — and put on the slow manifold
+  it would be another wave), along ξ the de-aliased modes — and put on the layering carrier
   (:func:`hydro.box_amplitude.fields_from_amplitude`); with ``initial.kind = "layer"`` it is
   added as a perturbation to a given x-independent state (a :class:`hydro.LayeringDNS` one).
 * Frames are written at t_start + k·interval, where the box has been sheared by whole lengths
@@ -166,8 +166,8 @@ def build(
         f"{scene.box.dealias:.4g}; carrier q = {q:.4g} ({round(count)} wavelengths across)",
         f"initial Ā ({scene.initial.kind}): rms {np.sqrt(np.mean(np.abs(raw) ** 2)):.4g} on the "
         f"grid, {np.sqrt(np.mean(np.abs(amplitude) ** 2)):.4g} in the band the box carries "
-        "(|k_ζ| < q/2, de-aliased k_ξ), on the slow manifold (every mode on its own layering "
-        "eigenvector)",
+        "(|k_ζ| < q/2, de-aliased k_ξ), on the layering carrier (every mode on the k_x = 0 "
+        "layering eigenvector of its k_y)",
     ]
     if scene.initial.kind == "layer":
         initial = _add_layer(scene, box, initial)

@@ -54,7 +54,7 @@ def carrier(box: BoxDiscretisation, q: float) -> LayeringDNS:
 
 def fields_from_amplitude(box: BoxDiscretisation, amplitude: np.ndarray, q: float) -> dict:
     """The primitive deviations of the envelope Ā (complex, on the box's grid, shape
-    (N_x, N_y)) on the carrier k = εq, on the slow manifold to linear order.
+    (N_x, N_y)) on the carrier k = εq: the field the TDGL describes, to linear order.
 
     The density deviation is ε^{1/2}[Ā T_ν φ̄_ν e^{iky} + c.c.] (module docstring); each of its
     Fourier modes k = (k_x, k_y) carries the layering eigenvector of the k_x = 0 block
