@@ -81,7 +81,7 @@ def require_extra() -> None:
     if missing:
         msg = (
             f"sweeps need {' and '.join(missing)}: install the extra with "
-            f"pip install 'granular-tdgl[{EXTRA}]'"
+            f'pip install -e ".[{EXTRA}]" (in the checkout)'
         )
         raise MissingExtraError(msg)
 

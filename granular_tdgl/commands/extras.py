@@ -26,5 +26,5 @@ def missing_extra(err: BaseException) -> str | None:
     extra = EXTRAS[module]
     return (
         f"{module} is not installed; it comes with the {extra!r} extra: "
-        f"pip install 'granular-tdgl[{extra}]'"
+        f'pip install -e ".[{extra}]" (in the checkout)'
     )
