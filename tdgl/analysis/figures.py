@@ -107,8 +107,25 @@ def new_figure(width: float, height: float) -> Figure:
 
 
 def model_name(route: str) -> str:
-    """The model of a granular figure for a coefficient route (see :data:`MODELS`)."""
-    return MODELS[route]
+    """The model of a granular figure for a coefficient route (see :data:`MODELS`); a route of
+    another name is named as given."""
+    return MODELS.get(route, f"coefficients of the route {route!r}")
+
+
+def version() -> str:
+    """The installed version of granular-tdgl (``"unknown"`` if it is not installed)."""
+    from importlib.metadata import PackageNotFoundError
+    from importlib.metadata import version as installed
+
+    try:
+        return installed("granular-tdgl")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+def made_by() -> str:
+    """``"granular-tdgl 0.1.0"``: what made a figure or table, for its title or header."""
+    return f"granular-tdgl {version()}"
 
 
 def _value(value: float | str) -> str:

@@ -22,7 +22,7 @@ import numpy as np
 
 from . import figures
 from .classification import ClassificationMap
-from .report import fixed_parameters, nothing_to_show_message
+from .report import coefficient_symbols, fixed_parameters, nothing_to_show_message
 from .steady import BRANCHES
 from .sweep import GRANULAR_CLASSES, SYMBOLS, GenericSweep, GranularSweep, Sweep
 
@@ -180,10 +180,11 @@ def _coefficients(sweep: GranularSweep) -> tuple[str, list[tuple[np.ndarray, str
     they are undefined, and r2, r4 of σ(q) = r2q² + r4q⁴ say why (r2 < 0 or r4 ≥ 0).
     """
     if np.any(sweep.unstable):
+        beta, gamma, _ = (s.split(" ")[0] for s in coefficient_symbols(sweep))
         return "TDGL coefficient at q_c", [
             (sweep.sigma_c, "σ_c (growth rate at q_c: coefficient of A)", "k"),
-            (sweep.beta, "β̄ (coefficient of A|A|²)", "tab:blue"),
-            (sweep.eps * sweep.gamma, "εγ̄ (coefficient of A|A|⁴)", "tab:green"),
+            (sweep.beta, f"{beta} (coefficient of A|A|²)", "tab:blue"),
+            (sweep.eps * sweep.gamma, f"ε{gamma} (coefficient of A|A|⁴)", "tab:green"),
         ]
     return "coefficient of the dispersion", [
         (sweep.r2, "r2 of σ(q) = r2q² + r4q⁴ (unstable needs r2 > 0)", "k"),
@@ -274,15 +275,19 @@ def plot_sweep(sweep: Sweep, path: str | Path | None = None) -> tuple[Figure, st
             for a in plots:
                 label = f"onset σ_c = 0 at {name} = {onset:.5g}" if k == 0 else None
                 a.axvline(onset, color="k", ls=":", lw=1, label=label)
-        equation = "∂τA = σ_c A + d̄∂ζ²A + β̄A|A|² + εγ̄A|A|⁴ (eq:red_TDGL3_layer)"
+        beta, gamma, d = (s.split(" ")[0] for s in coefficient_symbols(sweep))
+        equation = f"∂τA = σ_c A + {d}∂ζ²A + {beta}A|A|² + ε{gamma}A|A|⁴"
         what = f"Granular layering TDGL {equation}: steady states and coefficients"
-        point = f"sweep of {name} at {fixed_parameters(sweep)}; {figures.model_name('analytic')}"
+        point = (
+            f"sweep of {name} at {fixed_parameters(sweep)}; "
+            f"{figures.model_name(sweep.route)}; {figures.made_by()}"
+        )
         for a in plots[:-1]:
             a.tick_params(labelbottom=False)
     else:
         _generic_decorations(plots[0], sweep)
         what = "Generic cubic-quintic TDGL ∂τA = σA + d∂ζ²A + βA|A|² + εγA|A|⁴: steady states"
-        point = f"sweep of σ at {fixed_parameters(sweep)}"
+        point = f"sweep of σ at {fixed_parameters(sweep)}; {figures.made_by()}"
     figures.title(fig, what, point)
     for a in plots:
         branch_legend(a)
@@ -352,8 +357,8 @@ def plot_classification_map(cmap: ClassificationMap, path: str | Path | None = N
     ax.set_ylabel(AXIS_NAMES["e"])
     figures.title(
         fig,
-        "Classes of the granular layering TDGL (eq:red_TDGL3_layer) in the (ν0, e) plane",
-        f"ε = {cmap.eps:g}; {figures.model_name('analytic')}",
+        "Classes of the granular layering TDGL in the (ν0, e) plane",
+        f"ε = {cmap.eps:g}; {figures.model_name('analytic')}; {figures.made_by()}",
     )
     if path is not None:
         figures.save(fig, path)

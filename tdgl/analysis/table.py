@@ -3,9 +3,11 @@
 :data:`GRANULAR_SCHEMA` and :data:`GENERIC_SCHEMA` are the single source of the columns: each
 entry names a column and says how to take it from the sweep; :func:`columns` and
 :func:`write_csv` use them, and :data:`GRANULAR_COLUMNS`, :data:`GENERIC_COLUMNS` are their
-names. Cells of σ_c, q_c, d̄, β̄, γ̄ are empty where the layering mode has no critical wave
-number, branch cells are empty where the branch does not exist, booleans are 1/0 and floats
-are written so that they read back exactly.
+names. The last columns say how the table was made: the coefficient route and the closure
+(g, transport) of a granular sweep, and the version of granular-tdgl that wrote it. Cells of
+σ_c, q_c, d̄, β̄, γ̄ are empty where the layering mode has no critical wave number, branch
+cells are empty where the branch does not exist, booleans are 1/0 and floats are written so
+that they read back exactly.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .figures import version
 from .sweep import GenericSweep, GranularSweep, Sweep
 
 
@@ -45,12 +48,22 @@ def _constant(name: str) -> Column:
     return (name, lambda s: np.full(s.x.size, getattr(s, name)))
 
 
+def _every_row(name: str, value: Callable[[Sweep], str]) -> Column:
+    return (name, lambda s: np.full(s.x.size, value(s), dtype=object))
+
+
+#: How the table was made, in every row: the version of granular-tdgl.
+_VERSION: Column = _every_row("version", lambda s: version())
 #: Columns of a granular sweep, in order: name and how to take it from a GranularSweep.
 GRANULAR_SCHEMA: tuple[Column, ...] = (
     *(_attribute(n) for n in ("nu0", "e", "eps", "sigma_c", "q_c", "beta", "gamma")),
     ("class", lambda s: s.classes),
     *(_attribute(n) for n in ("d", "r2", "r4")),
     *_BRANCH_SCHEMA,
+    _every_row("route", lambda s: s.route),
+    _every_row("g", lambda s: s.closure.g_name),
+    _every_row("transport", lambda s: s.closure.transport),
+    _VERSION,
 )
 #: Columns of a generic sweep, in order.
 GENERIC_SCHEMA: tuple[Column, ...] = (
@@ -58,7 +71,10 @@ GENERIC_SCHEMA: tuple[Column, ...] = (
     *(_constant(n) for n in ("beta", "gamma", "eps")),
     ("class", lambda s: s.classes),
     *_BRANCH_SCHEMA,
+    _VERSION,
 )
+TEXT_COLUMNS = ("class", "route", "g", "transport", "version")
+"""The columns read back as text; every other one is a number."""
 #: Names of the columns of a granular sweep's CSV.
 GRANULAR_COLUMNS: tuple[str, ...] = tuple(name for name, _ in GRANULAR_SCHEMA)
 #: Names of the columns of a generic sweep's CSV.
@@ -124,16 +140,19 @@ def read_csv(path: str | Path) -> dict[str, np.ndarray]:
     Args:
         path: the CSV file.
 
+    Lines starting with ``#`` are comments and skipped.
+
     Returns:
-        Column name → array: ``class`` as str, every other column as float (empty → NaN).
+        Column name → array: :data:`TEXT_COLUMNS` as str, every other column as float
+        (empty → NaN).
     """
     with Path(path).open(newline="") as handle:
-        rows = list(csv.reader(handle))
+        rows = list(csv.reader(line for line in handle if not line.startswith("#")))
     header, body = rows[0], rows[1:]
     out: dict[str, np.ndarray] = {}
     for j, name in enumerate(header):
         cells = [r[j] for r in body]
-        if name == "class":
+        if name in TEXT_COLUMNS:
             out[name] = np.array(cells, dtype=str)
         else:
             out[name] = np.array([float(c) if c else np.nan for c in cells])

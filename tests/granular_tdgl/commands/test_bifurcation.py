@@ -148,3 +148,54 @@ def test_installed_command_refuses_huge_count(tmp_path):
     assert "Traceback" not in done.stderr
     assert "--nu0" in done.stderr and HUGE in done.stderr and "MiB" in done.stderr
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    ("route", "model", "beta"),
+    [
+        ("numeric", "paper's coefficients (LAPACK route)", "β̄"),
+        ("hydro-reduction", "hydrodynamic coefficients", "β (coefficient"),
+    ],
+)
+def test_the_picture_names_the_route_of_its_coefficients(tmp_path, route, model, beta):
+    """The title names the route the sweep used (its result's ``route``), not Table 2's closed
+    forms; the coefficient legend uses that route's symbols."""
+    from tdgl.analysis import figures
+
+    argv = ["bifurcation", "--nu0", "0.35:0.6:5", "--route", route, "--no-progress"]
+    with figures.collect() as saved:
+        assert main([*argv, "--out", str(tmp_path / "x")]) == 0
+    ((_, fig),) = saved
+    title = fig.get_suptitle().replace("\n", " ")
+    assert model in title and "closed forms" not in title
+    labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().texts]
+    assert any(label.startswith(beta) for label in labels), labels
+    if route == "hydro-reduction":
+        assert not any("β̄" in label or "γ̄" in label for label in labels), labels
+
+
+def test_table_and_picture_record_how_they_were_made(tmp_path):
+    """Route, closure and version are in every row of the CSV and in the figure's title; a
+    --g luding table differs from the default one there."""
+    import csv
+    from importlib.metadata import version
+
+    from tdgl.analysis import figures
+
+    made = {}
+    for name, extra in (("default", []), ("luding", ["--g", "luding"])):
+        argv = ["bifurcation", "--nu0", "0.35:0.6:4", *extra, "--out", str(tmp_path / name)]
+        with figures.collect() as saved:
+            assert main(argv) == 0
+        with (tmp_path / f"{name}.csv").open(newline="") as handle:
+            rows = list(csv.DictReader(handle))
+        made[name] = {(r["route"], r["g"], r["transport"], r["version"]) for r in rows}
+        title = saved[0][1].get_suptitle().replace("\n", " ")
+        assert f"granular-tdgl {version('granular-tdgl')}" in title
+        assert f"g = {name if extra else 'henderson'}" in title
+    assert made["default"] == {("analytic", "henderson", "paper", version("granular-tdgl"))}
+    assert made["luding"] == {("analytic", "luding", "paper", version("granular-tdgl"))}
+    generic = ["bifurcation", "--sigma=-1:1:5", "--beta", "1", "--out", str(tmp_path / "s")]
+    assert main(generic) == 0
+    with (tmp_path / "s.csv").open(newline="") as handle:
+        assert {r["version"] for r in csv.DictReader(handle)} == {version("granular-tdgl")}
