@@ -6,6 +6,12 @@ sentence if it cannot be a directory) and takes ``DIRECTORY/.granular-tdgl.lock`
 (released by the kernel when the process ends, even by ``kill -9``: no stale locks) and writes
 the holder's PID, host and command into it. A second process fails at once with
 :class:`OutputLockedError` naming the holder; it never waits and never touches the directory.
+
+On release the holder empties the file and removes it while it still holds the lock, so that
+a finished run leaves no lock file behind. A process that took the lock of a file removed in
+between (it opened the file before the removal) sees that the path no longer names its file
+and takes the lock again on the new one, so that two processes never hold the directory. A
+file left by a process that was killed stays (with its line) and is reused.
 """
 
 from __future__ import annotations
@@ -70,17 +76,8 @@ def output_lock(directory: Path) -> Iterator[None]:
     directory = Path(directory)
     prepare_directory(directory)
     path = directory / LOCKFILE
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    fd = _locked(path, directory)
     try:
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            holder = os.pread(fd, 4096, 0).decode(errors="replace").strip() or "unknown"
-            msg = (
-                f"{str(directory)!r} is in use by another granular-tdgl process ({holder}); "
-                "wait for it to finish or choose another output directory"
-            )
-            raise OutputLockedError(msg) from None
         os.ftruncate(fd, 0)
         command = " ".join(sys.argv) or "python"
         os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()}: {command}\n".encode(), 0)
@@ -88,6 +85,39 @@ def output_lock(directory: Path) -> Iterator[None]:
             yield
         finally:
             os.ftruncate(fd, 0)
+            if _names(path, fd):
+                path.unlink()  # still locked: nobody can hold this file now
             fcntl.flock(fd, fcntl.LOCK_UN)
     finally:
         os.close(fd)
+
+
+def _names(path: Path, fd: int) -> bool:
+    """Whether ``path`` is the file open as ``fd`` (not removed, not replaced)."""
+    try:
+        return os.path.samestat(os.stat(path), os.fstat(fd))
+    except FileNotFoundError:
+        return False
+
+
+def _locked(path: Path, directory: Path) -> int:
+    """A descriptor of the lock file at ``path``, exclusively locked (opened again while the
+    holder that removed it had it open, :func:`output_lock`'s docstring)."""
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 4096, 0).decode(errors="replace").strip() or "unknown"
+            os.close(fd)
+            msg = (
+                f"{str(directory)!r} is in use by another granular-tdgl process ({holder}); "
+                "wait for it to finish or choose another output directory"
+            )
+            raise OutputLockedError(msg) from None
+        except BaseException:
+            os.close(fd)
+            raise
+        if _names(path, fd):
+            return fd
+        os.close(fd)  # the previous holder removed this file: lock the new one

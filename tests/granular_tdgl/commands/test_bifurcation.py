@@ -120,6 +120,11 @@ def test_out_directory_gets_diagram_png_and_csv(tmp_path, capsys, slash):
     directory = tmp_path / "results"
     directory.mkdir()
     out = f"{directory}/" if slash else str(directory)  # a separator at the end, or none
+    if not slash:  # the name alone says where: a prefix that is a directory is refused
+        assert main(["bifurcation", "--e", "0.5:1:6", "--nu0", "0.3", "--out", out]) == 2
+        assert f"write --out {directory}/" in capsys.readouterr().err
+        assert not list(directory.iterdir())
+        out = f"{directory}/"
     assert main(["bifurcation", "--e", "0.5:1:6", "--nu0", "0.3", "--out", out]) == 0
     assert sorted(p.name for p in directory.iterdir()) == ["diagram.csv", "diagram.png"]
     assert (directory / "diagram.csv").read_text().startswith("nu0,e,eps")
@@ -199,3 +204,16 @@ def test_table_and_picture_record_how_they_were_made(tmp_path):
     assert main(generic) == 0
     with (tmp_path / "s.csv").open(newline="") as handle:
         assert {r["version"] for r in csv.DictReader(handle)} == {version("granular-tdgl")}
+
+
+@pytest.mark.parametrize(
+    ("out", "written"),
+    [("diagram.png", "diagram"), ("d.csv", "d"), ("sub/x", "sub/x"), ("sub/", "sub/diagram")],
+)
+def test_out_is_read_from_the_name_alone(tmp_path, monkeypatch, out, written):
+    """--out NAME.png writes NAME.png and NAME.csv (not NAME.png.png); DIR/ writes
+    DIR/diagram.*; nothing else (no lock file) is left in the folder."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["bifurcation", "--nu0", "0.35:0.6:4", "--out", out]) == 0
+    expected = {Path(written + ".png"), Path(written + ".csv")}
+    assert {p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file()} == expected
