@@ -28,10 +28,11 @@ from coefficients import GranularShear
 from hydro import LayeringDNS, normal_form
 from hydro.branches import LayerBranch, SteadyPoint, onsets
 from hydro.steady import PARAMETERS, Setting
+from tdgl.analysis import figures
 from tdgl.analysis.steady import steady_states
 
 from ..reconstruct import Carrier
-from .diagram_request import COEFFICIENTS, FIXED, MODES_MAX, Diagram, Request
+from .diagram_request import COEFFICIENTS, FIXED, MODES_MAX, ROUTES, Diagram, Request
 from .diagram_summary import summary
 
 
@@ -114,6 +115,12 @@ def _base(request: Request, value: float, model: str, branch: str, mode: int) ->
         if name != request.parameter:
             row[name] = getattr(request.setting, name)
     row["points"] = request.setting.points
+    row.update(
+        route=ROUTES[model],
+        g=request.setting.g,
+        transport=request.setting.transport,
+        version=figures.version(),
+    )
     return row
 
 

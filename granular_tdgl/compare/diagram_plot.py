@@ -114,7 +114,8 @@ def draw(diagram: Diagram) -> Figure:
         fig,
         "Steady layered states of the hydrodynamics (eqs. hy1–hy4) beside the TDGL of the same "
         "box mode: paper's coefficients and hydrodynamic (reduced) ones",
-        f"{fixed}{box}, sweep of {PARAMETERS[p]}, N = {s.points} grid points; {closure.label}",
+        f"{fixed}{box}, sweep of {PARAMETERS[p]}, N = {s.points} grid points; {closure.label}; "
+        f"{figures.made_by()}",
     )
     top.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     top.tick_params(labelbottom=False)

@@ -25,6 +25,13 @@ COEFFICIENTS = ("sigma_c", "beta", "gamma")
 reduced route's are the DNS's growth rate and :func:`hydro.normal_form`'s β, γ (the ones
 :func:`hydro.tdgl_coefficients` returns, without its d)."""
 
+MADE_BY = ("route", "g", "transport", "version")
+"""The last columns, how a row was made: the coefficient route of a TDGL row (``analytic`` for
+the paper's, ``hydro-reduction`` for the reduced; empty for the hydrodynamics), the closure and
+the version of granular-tdgl."""
+ROUTES = {"hydro": "", "tdgl-paper": "analytic", "tdgl-dns": "hydro-reduction"}
+"""The coefficient route of each model's rows."""
+
 
 @dataclass(frozen=True)
 class Request:
@@ -65,6 +72,7 @@ class Request:
             "outside_closure",
             *fixed,
             "points",
+            *MADE_BY,
         ]
 
 

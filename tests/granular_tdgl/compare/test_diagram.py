@@ -116,3 +116,17 @@ def test_ctrl_c_keeps_the_rows_computed_and_draws_them(tmp_path):
     assert any(r["branch"] == "m=1" for r in rows)
     assert (out / "diagram.png").stat().st_size > 0
     assert "Traceback" not in err
+
+
+def test_rows_record_route_closure_and_version_and_no_lock_file_is_left(diagram):
+    """Each row names its coefficient route, the closure and the version; the title the
+    version; the folder holds the two files only (the lock file is gone)."""
+    from importlib.metadata import version
+
+    out, *_ = diagram
+    rows = _rows(out)
+    routes = {r["model"]: r["route"] for r in rows}
+    assert routes == {"hydro": "", "tdgl-paper": "analytic", "tdgl-dns": "hydro-reduction"}
+    made = {(r["g"], r["transport"], r["version"]) for r in rows}
+    assert made == {("henderson", "paper", version("granular-tdgl"))}
+    assert sorted(p.name for p in out.iterdir()) == ["diagram.csv", "diagram.png"]
