@@ -13,7 +13,7 @@ import argparse
 from typing import Any
 
 from ..closure_args import closure_from, closure_options
-from . import hydro_bifurcation
+from . import hydro_bifurcation, ranges
 from .diagram_outputs import add_output_options, diagram_outputs
 from .routes import add_route_option, hydro_reduction_route, parse_routes, route_text
 
@@ -30,9 +30,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "(A = 0 and the finite-amplitude branches), their stability and the kind of "
         "bifurcation, along a sweep of one parameter. Granular model: sweep exactly one of "
         "--nu0, --e, --eps; the TDGL coefficients come from the granular hydrodynamics. "
-        "Generic cubic-quintic model: sweep --sigma with fixed --beta, --gamma, --eps. A sweep "
-        "is written START:STOP:COUNT (COUNT evenly spaced values, both ends included). Writes "
-        "a PNG figure and a CSV table (one row per value) and prints a summary. A COUNT so "
+        "Generic cubic-quintic model: sweep --sigma with fixed --beta, --gamma, --eps. "
+        f"{ranges.HELP} Writes a PNG figure and a CSV table (one row per value) and prints a "
+        "summary. A COUNT so "
         "large that the sweep would need more than half of the memory available now is "
         "refused before any work.",
     )
@@ -56,8 +56,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     bif.add_argument(
         "--sigma",
         default=None,
-        help="generic model: range of the linear growth rate sigma; a negative START needs "
-        "the = form, e.g. --sigma=-0.5:0.5:201",
+        help="generic model: range START:STOP[:COUNT] of the linear growth rate sigma; a "
+        "negative START needs the = form, e.g. --sigma=-0.5:0.5:201",
     )
     bif.add_argument(
         "--beta", default=None, help="generic model: cubic coefficient beta (required)"
@@ -73,7 +73,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         help="tdgl (default): the homogeneous steady states of the TDGL amplitude equation; "
         "hydro: the steady layered states of the hydrodynamics (eqs. hy1-hy4) by continuation "
         "in a box of fixed length, beside the TDGL's for the same box mode (docs/hydro.md). "
-        "With hydro, exactly one of --nu0, --e, --eps, --box is a range START:STOP",
+        "With hydro, exactly one of --nu0, --e, --eps, --box is a range",
     )
     hydro_bifurcation.add_options(bif)
     add_route_option(
@@ -89,26 +89,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 
 
 def parse_value(name: str, text: str, closure: Any) -> Any:
-    """A number, or START:STOP:COUNT as an ascending linspace; ValueError naming --name (a
-    granular parameter within its domain under the closure, :meth:`Closure.interval`)."""
+    """A number, or a range (:mod:`granular_tdgl.commands.ranges`) as an ascending linspace;
+    ValueError naming --name (a granular parameter within its domain under the closure,
+    :meth:`Closure.interval`)."""
     import numpy as np
 
-    parts = text.split(":")
-    if len(parts) not in (1, 3):
-        msg = f"--{name} {text!r}: give a number or START:STOP:COUNT"
-        raise ValueError(msg)
-    try:
-        numbers = [float(p) for p in parts[:2]] if len(parts) == 3 else [float(parts[0])]
-    except ValueError:
-        what = (
-            f"START and STOP must be numbers, e.g. --{name} 0.35:0.6:20"
-            if len(parts) == 3
-            else f"not a number: give a number, e.g. --{name} 0.5"
-        )
-        msg = f"--{name} {text!r}: {what}"
-        raise ValueError(msg) from None
+    value = ranges.parse(name, text, "0.35:0.6:20")
     granular = name in ("e", "nu0", "eps")
-    for v in numbers:
+    for v in ranges.values(value):
         if not np.isfinite(v) or (granular and not closure.interval(name).contains(v)):
             limit = (
                 f"{name} must lie in {closure.interval(name)}"
@@ -118,20 +106,9 @@ def parse_value(name: str, text: str, closure: Any) -> Any:
             )
             msg = f"--{name} {text!r}: {v:g} is out of range ({limit})"
             raise ValueError(msg)
-    if len(parts) == 1:
-        return numbers[0]
-    try:
-        count = int(parts[2])
-    except ValueError:
-        msg = f"--{name} {text!r}: COUNT must be an integer >= 2"
-        raise ValueError(msg) from None
-    if count < 2:
-        msg = f"--{name} {text!r}: COUNT must be an integer >= 2, got {count}"
-        raise ValueError(msg)
-    if not numbers[0] < numbers[1]:
-        msg = f"--{name} {text!r}: START must be < STOP"
-        raise ValueError(msg)
-    return np.linspace(numbers[0], numbers[1], count)
+    if isinstance(value, ranges.Range):
+        return np.linspace(value.start, value.stop, value.count)
+    return value
 
 
 def main(args: argparse.Namespace) -> int:
@@ -160,7 +137,7 @@ def main(args: argparse.Namespace) -> int:
         msg = "--sigma (generic model) cannot be combined with --nu0 or --e"
         raise ValueError(msg)
     if not generic and (args.beta is not None or args.gamma is not None):
-        msg = "--beta and --gamma need --sigma START:STOP:COUNT (generic model)"
+        msg = "--beta and --gamma need --sigma START:STOP[:COUNT] (generic model)"
         raise ValueError(msg)
     defaults = {**DEFAULTS, "eps": "0.01" if not generic else "1"}
     values: dict[str, float | np.ndarray] = {}
@@ -170,7 +147,7 @@ def main(args: argparse.Namespace) -> int:
         if text is None:
             msg = f"--{name} is required with --sigma"
             raise ValueError(msg)
-        count = text.split(":")[2].strip() if text.count(":") == 2 else ""
+        count = ranges.count_text(text) or ""
         if count.isdigit():  # refused before the range is built
             n = int(count)
             check_memory(f"--{name} COUNT", n, sweep.memory_estimate(n), sweep.memory_limit())
@@ -179,12 +156,12 @@ def main(args: argparse.Namespace) -> int:
     if generic and swept != ["sigma"]:
         msg = "with --sigma only σ is swept: --beta, --gamma and --eps must be single numbers"
         if np.ndim(values["sigma"]) == 0:
-            msg = "--sigma must be a range START:STOP:COUNT"
+            msg = "--sigma must be a range START:STOP[:COUNT]"
         raise ValueError(msg)
     if len(swept) != 1:
         flags = ", ".join(f"--{n}" for n in names)
         got = ", ".join(f"--{n}" for n in swept) or "none"
-        msg = f"exactly one of {flags} must be a range START:STOP:COUNT (got {got})"
+        msg = f"exactly one of {flags} must be a range START:STOP[:COUNT] (got {got})"
         raise ValueError(msg)
     png, csv = diagram_outputs(args)
     if generic:

@@ -8,6 +8,7 @@ from typing import Any
 
 from ..closure_args import closure_from
 from ..startup import interrupts_raise
+from . import ranges
 from .diagram_outputs import diagram_outputs
 
 
@@ -16,7 +17,8 @@ def add_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--box",
         default=None,
-        help="--model hydro: the box length L in particle diameters (a number, or START:STOP)",
+        help="--model hydro: the box length L in particle diameters (a number, or a range "
+        "START:STOP[:COUNT])",
     )
     parser.add_argument(
         "--points",
@@ -32,8 +34,13 @@ def add_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+SAMPLES_MAX = 10_000
+"""The largest COUNT of a --model hydro range (each value costs a hydrodynamic reduction)."""
+
+
 def hydro_range(name: str, text: str | None, default: float | None, closure: Any) -> float | tuple:
-    """A number, or START:STOP[:COUNT] as (start, stop, count); ValueError naming --name."""
+    """A number, or a range (:mod:`granular_tdgl.commands.ranges`) as (start, stop, count);
+    ValueError naming --name."""
     if text is None:
         if default is None:
             msg = (
@@ -43,37 +50,26 @@ def hydro_range(name: str, text: str | None, default: float | None, closure: Any
             )
             raise ValueError(msg)
         return default
-    parts = text.split(":")
-    if len(parts) not in (1, 2, 3):
-        msg = f"--{name} {text!r}: give a number or START:STOP (or START:STOP:COUNT)"
-        raise ValueError(msg)
-    try:
-        numbers = [float(p) for p in parts[:2]]
-    except ValueError:
-        msg = f"--{name} {text!r}: expected a number or START:STOP of numbers"
-        raise ValueError(msg) from None
+    box = name == "box"
+    value = ranges.parse(
+        name, text, "1e4:2e4" if box else "0.35:0.38", "10732.5" if box else "0.5"
+    )
     domain = closure.interval(name) if name in ("e", "nu0", "eps") else None
-    for v in numbers:
+    for v in ranges.values(value):
         ok = bool(domain.contains(v)) if domain is not None else (v > 2.0 and v < float("inf"))
         if not ok:
             where = str(domain) if domain is not None else "(2, inf) particle diameters"
             msg = f"--{name} {text!r}: {v:g} is out of range ({name} must lie in {where})"
             raise ValueError(msg)
-    if len(parts) == 1:
-        return numbers[0]
-    if not numbers[0] < numbers[1]:
-        msg = f"--{name} {text!r}: START must be < STOP"
+    if not isinstance(value, ranges.Range):
+        return value
+    if value.count > SAMPLES_MAX:
+        msg = (
+            f"--{name} {text!r}: COUNT (points of the uniform state and the TDGL curves) "
+            f"must be in [2, {SAMPLES_MAX}]"
+        )
         raise ValueError(msg)
-    count = 61
-    if len(parts) == 3:
-        try:
-            count = int(parts[2])
-        except ValueError:
-            count = 0
-        if not 2 <= count <= 10_000:
-            msg = f"--{name} {text!r}: COUNT (samples of the TDGL curves) must be in [2, 10000]"
-            raise ValueError(msg)
-    return (numbers[0], numbers[1], count)
+    return (value.start, value.stop, value.count)
 
 
 def main(args: argparse.Namespace) -> int:

@@ -119,7 +119,7 @@ def request_from(
         got = ", ".join(f"--{n}" for n in ranges) or "none"
         msg = (
             "with --model hydro exactly one of --nu0, --e, --eps, --box must be a range "
-            f"START:STOP (got {got})"
+            f"START:STOP[:COUNT] (got {got})"
         )
         raise ValueError(msg)
     parameter = ranges[0]

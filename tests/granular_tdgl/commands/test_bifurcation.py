@@ -217,3 +217,20 @@ def test_out_is_read_from_the_name_alone(tmp_path, monkeypatch, out, written):
     assert main(["bifurcation", "--nu0", "0.35:0.6:4", "--out", out]) == 0
     expected = {Path(written + ".png"), Path(written + ".csv")}
     assert {p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file()} == expected
+
+
+def test_one_range_syntax_for_both_models(tmp_path, capsys):
+    """START:STOP means COUNT = 61 in both models (the tdgl sweep refused it), a malformed range
+    is refused naming the option in both, and --help says what COUNT does for each model."""
+    assert main(["bifurcation", "--nu0", "0.35:0.6", "--out", str(tmp_path / "a")]) == 0
+    assert len((tmp_path / "a.csv").read_text().splitlines()) == 1 + 61
+    for model in (["--model", "tdgl"], ["--model", "hydro", "--box", "1e4"]):
+        for bad in ("0.35:0.38:", "0.35:0.38:1", "0.35:0.36:0.37:4", ":0.38"):
+            code = main(["bifurcation", *model, "--nu0", bad, "--out", str(tmp_path / "b")])
+            err = capsys.readouterr().err
+            assert code == 2 and f"--nu0 {bad!r}" in err, (model, bad, err)
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["bifurcation", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "START:STOP for COUNT = 61" in text and "--model hydro: the points of the" in text
+    assert "--sigma=-0.5:0.5:201" in text
