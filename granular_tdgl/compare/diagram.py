@@ -32,6 +32,7 @@ from tdgl.analysis import figures
 from tdgl.analysis.steady import steady_states
 
 from ..reconstruct import Carrier
+from .diagram_checks import TAIL_MAX, spectral_tail, unphysical
 from .diagram_request import COEFFICIENTS, FIXED, MODES_MAX, ROUTES, Diagram, Request
 from .diagram_summary import summary
 
@@ -138,8 +139,19 @@ def _hydro_row(request: Request, point: SteadyPoint, name: str) -> dict:
         leading_eigenvalue="" if point.leading is None else point.leading.real,
         event=point.event,
         outside_closure=str(s.outside_validity).lower(),
+        **_checks(request, s.nu_min, s.nu_max, spectral_tail(point.z, request.setting.points)),
     )
     return row
+
+
+def _checks(request: Request, nu_min: float, nu_max: float, tail: float | None) -> dict:
+    """The ``unphysical``, ``spectral_tail`` and ``resolved`` cells of a row
+    (:mod:`granular_tdgl.compare.diagram_checks`; no tail for a TDGL row)."""
+    return {
+        "unphysical": str(unphysical(nu_min, nu_max, request.setting.closure)).lower(),
+        "spectral_tail": "" if tail is None else tail,
+        "resolved": "" if tail is None else str(tail <= TAIL_MAX).lower(),
+    }
 
 
 def _flow(request: Request, value: float) -> tuple[GranularShear, Setting]:
@@ -173,6 +185,7 @@ def _uniform_rows(request: Request, at_onsets: list[float]) -> Iterator[dict]:
             leading_eigenvalue=float(sigma),
             event="onset" if value in at_onsets else "",
             outside_closure=str(setting.nu0 > setting.closure.nu_max).lower(),
+            **_checks(request, setting.nu0, setting.nu0, 0.0),
         )
         yield row
 
@@ -209,6 +222,7 @@ def _tdgl_row(request: Request, m: int, model: str, value: float, kind: str, s2:
         leading_eigenvalue="",
         event=event,
         outside_closure=str(setting.nu0 + swing > setting.closure.nu_max).lower(),
+        **_checks(request, setting.nu0 - swing, setting.nu0 + swing, None),
     )
     return row
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 from coefficients import Closure
 from hydro.steady import PARAMETERS
 
+from . import diagram_checks as checks
 from .diagram_request import FIXED, MODES_MAX, Diagram
 
 
@@ -42,7 +43,7 @@ def summary(diagram: Diagram) -> str:
     lines.append(
         "  stability is in the layering geometry (perturbations along y only); "
         f"outside_closure: ν_max > {s.closure.nu_max:.4g}, beyond the range of g(ν) "
-        f"({s.closure.g_name})"
+        f"({s.closure.g_name}); {checks.words(s.closure)}"
     )
     for model, words in (("tdgl-paper", "paper's TDGL (Table 2's σ, β̄, γ̄)"),
                          ("tdgl-dns", "reduced TDGL (the hydrodynamics' σ, β, γ)")):  # fmt: skip
@@ -74,7 +75,8 @@ def _branch_line(
         parts.append(f"hysteresis {low:.6g} < {symbol} < {high:.6g}")
     for kind in ("branch_point", "hopf"):
         for r in _events(rows, kind):
-            parts.append(f"{kind.replace('_', ' ')} {symbol} = {r[p_col]:.6g}")
+            doubt = " (under-resolved: not a result)" if r["resolved"] == "false" else ""
+            parts.append(f"{kind.replace('_', ' ')} {symbol} = {r[p_col]:.6g}{doubt}")
     end = rows[-1]
     stable = "stable" if end["stable"] == "true" else "unstable"
     parts.append(
@@ -86,7 +88,28 @@ def _branch_line(
         parts.append(
             f"ν_max > {closure.nu_max:.4g} (outside g's range) from {symbol} = {outside[0]:.6g} on"
         )
-    return f"{name} layers: " + "; ".join(parts)
+    flagged = _flags(rows, p_col, symbol, closure)
+    return f"{name} layers: " + "; ".join(parts) + (f"; {flagged}" if flagged else "")
+
+
+def _flags(rows: list[dict], p_col: str, symbol: str, closure: Closure) -> str:
+    """Where the rows are unphysical or under-resolved (:mod:`.diagram_checks`), in words."""
+    parts = []
+    bad = [r for r in rows if r["unphysical"] == "true"]
+    if bad:
+        parts.append(
+            f"unphysical (ν outside [0, {checks.nu_limit(closure):.4g}]) at {len(bad)} of "
+            f"{len(rows)} points, first at {symbol} = {bad[0][p_col]:.6g}"
+        )
+    coarse = [r for r in rows if r["resolved"] == "false"]
+    if coarse:
+        worst = max(float(r["spectral_tail"]) for r in coarse)
+        parts.append(
+            f"under-resolved (spectral tail up to {worst:.2g} > {checks.TAIL_MAX:g}) at "
+            f"{len(coarse)} of {len(rows)} points, first at {symbol} = {coarse[0][p_col]:.6g}: "
+            "not a result there, raise --points"
+        )
+    return "; ".join(parts)
 
 
 def _tdgl_line(diagram: Diagram, model: str, words: str, symbol: str) -> str:
@@ -105,7 +128,8 @@ def _tdgl_line(diagram: Diagram, model: str, words: str, symbol: str) -> str:
             text += f"stable for {symbol} in [{min(stable):.6g}, {max(stable):.6g}]"
         else:
             text += "all unstable: above them the amplitude blows up"
-        parts.append(text)
+        flagged = _flags(of_m, p_col, symbol, diagram.request.setting.closure)
+        parts.append(text + (f"; {flagged}" if flagged else ""))
     if not parts:
         return f"{words}: no finite steady amplitude for any followed box mode in this range"
     return f"{words}: " + "; ".join(parts)

@@ -130,3 +130,62 @@ def test_rows_record_route_closure_and_version_and_no_lock_file_is_left(diagram)
     made = {(r["g"], r["transport"], r["version"]) for r in rows}
     assert made == {("henderson", "paper", version("granular-tdgl"))}
     assert sorted(p.name for p in out.iterdir()) == ["diagram.csv", "diagram.png"]
+
+
+def test_spectral_tail_of_a_known_spectrum():
+    """Modes a^k (k = 1 … 7) of N = 16: the last eighth (k = 7, 8) against k = 1 is a^6; a
+    field constant to round-off (the transverse momentum) is not looked at."""
+    from granular_tdgl.compare.diagram_checks import spectral_tail
+
+    y = 2 * np.pi * np.arange(16) / 16
+    a = 0.5
+    smooth = sum(a**k * np.cos(k * y) for k in range(1, 8))
+    z = np.concatenate([0.4 + smooth, 0.1 * smooth, 1e-22 * np.cos(8 * y), 0.5 + 0.2 * smooth])
+    assert spectral_tail(z, 16) == pytest.approx(a**6, rel=1e-12)
+    assert spectral_tail(np.concatenate([np.full(16, 0.4)] * 4), 16) == 0.0
+
+
+def test_under_resolved_rows_are_flagged_in_table_summary_and_figure(diagram):
+    """N = 16 resolves the branch near its onset only: the rows whose spectral tail exceeds
+    10⁻³ are resolved = false, the others true, and the summary says so."""
+    out, _, text = diagram
+    rows = [r for r in _rows(out) if r["model"] == "hydro" and r["branch"] == "m=1"]
+    tails = np.array([float(r["spectral_tail"]) for r in rows])
+    resolved = np.array([r["resolved"] == "true" for r in rows])
+    np.testing.assert_array_equal(resolved, tails <= 1e-3)
+    assert resolved[:3].all() and not resolved[-1]  # small amplitudes fine, large ones not
+    (branch,) = [line for line in text.splitlines() if "m=1 layers" in line]
+    assert "under-resolved" in branch and "raise --points" in branch
+    for r in _rows(out):
+        low, high = float(r["nu_min"]), float(r["nu_max"])
+        assert r["unphysical"] == str(low < 0 or high > np.pi / (2 * np.sqrt(3))).lower()
+
+
+def test_a_tdgl_amplitude_beyond_the_packing_is_unphysical():
+    """|Ā| = 2·10⁴ puts ν0 − 2√ε|Ā||ν_q| far below 0: the row says unphysical."""
+    from granular_tdgl.compare.diagram import _tdgl_row
+    from granular_tdgl.compare.diagram_request import request_from
+
+    request = request_from({"nu0": (0.35, 0.38, 5), "e": 0.99, "eps": 0.01, "box": BOX}, 16, None)
+    small, huge = (_tdgl_row(request, 1, "tdgl-dns", 0.37, "node", s2, True, 0.5)
+                   for s2 in (1.0, 4e8))  # fmt: skip
+    assert 0.37 - 2 * 0.1 * 2e4 * 0.5 == pytest.approx(huge["nu_min"])
+    assert (small["unphysical"], huge["unphysical"]) == ("false", "true")
+
+
+@pytest.mark.slow
+def test_spurious_hopf_points_of_a_coarse_grid_are_flagged(tmp_path):
+    """N = 8 finds Hopf points on the m = 1 branch (N = 64 has none): each is under-resolved,
+    and the summary says that it is not a result."""
+    out = tmp_path / "d"
+    args = ["bifurcation", "--model", "hydro", "--nu0", "0.3:0.6", "--box", str(BOX)]
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        code = cli.main([*args, "--points", "8", "--out", f"{out}/", "--no-progress"])
+    assert code == 0
+    hopf = [r for r in _rows(out) if r["event"] == "hopf"]
+    assert hopf and all(r["resolved"] == "false" for r in hopf)
+    assert (
+        "hopf ν0 = " in printed.getvalue()
+        and "(under-resolved: not a result)" in printed.getvalue()
+    )
