@@ -10,7 +10,9 @@ Each :class:`Case` runs one command (small settings) in-process inside
 * no axis shows an offset or a common factor (``get_offset() == ""``);
 * no axes is empty (each plots finite data in data coordinates; a text panel holds text);
 * no two pieces of text overlap and none leaves the figure;
-* the stops and caps the case names are in the legends.
+* the stops and caps the case names are in the legends;
+* no legend has two entries of the same text or two that look alike (the same colour, line
+  style, width and marker), and no text shows a raw equation label (``eq:``).
 
 Every PNG in the output folder must have been saved through ``figures.save`` (else it
 escaped these checks). To add a figure: save it with ``figures.save`` and add a :class:`Case`
@@ -26,6 +28,7 @@ import importlib.util
 import itertools
 import runpy
 import sys
+import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -302,7 +305,17 @@ CASES = [
         ),
         ("hd/diagram.png",),
         ("e = 0.99", "ε = 0.01", "sweep of ν0", "box L = 10732", "hydrodynamic", "paper's"),
-        {"hd/diagram.png": ("onset", "fold", "outside g(ν)'s range", "stable", "unstable")},
+        {
+            "hd/diagram.png": (
+                "onset",
+                "fold",
+                "outside g(ν)'s range",
+                "stable",
+                "unstable",
+                "under-resolved",
+                "hexagonal close packing",
+            )
+        },
     ),
     Case(
         "hydro-check small",
@@ -329,6 +342,27 @@ CASES = [
         ("hand-made TDGL", "σ = d = β = 1", "εγ = −1"),
     ),
 ]
+
+
+RAW_LABELS_ELSEWHERE = {
+    "run granular_layering_1d --quick": "granular_tdgl/plots.py",
+    "run cubic_quintic_1d --quick": "granular_tdgl/plots.py",
+    "run cubic_quintic_2d --quick": "granular_tdgl/plots.py",
+    "run from_file_1d --quick": "granular_tdgl/plots.py",
+    "run plane_wave_1d --quick": "granular_tdgl/plots.py",
+    "run shearing_box --quick": "granular_tdgl/scene/views.py, granular_tdgl/plots.py",
+    "run default --quick (2D, reaches time.end)": "granular_tdgl/plots.py",
+    "run stopped at the validity bound": "granular_tdgl/plots.py",
+    "run with the hydrodynamic coefficients": "granular_tdgl/plots.py",
+    "hydro-check small": "granular_tdgl/compare/check.py",
+    "examples/fig_dispersion.py": "examples/fig_dispersion.py",
+    "examples/fig_diffusion.py": "examples/fig_diffusion.py",
+    "examples/fig_egvectors.py": "examples/fig_egvectors.py",
+    "examples/layering_growth.py": "examples/layering_growth.py",
+    "examples/shearing_box_2d.py": "examples/shearing_box_2d.py",
+}
+"""Cases whose figures still show raw equation labels (``eq:``), and where they are written:
+reported as a warning, not a failure, until those texts are rewritten (then drop the entry)."""
 
 
 def _titles(fig: Figure) -> str:
@@ -404,6 +438,44 @@ def _has_colour_bar(artist, bars: list) -> bool:
     return any(same)
 
 
+def _swatch(handle) -> tuple | None:
+    """What a legend entry's handle looks like (None for an invisible one: a text entry)."""
+    from matplotlib.colors import to_rgba
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    if isinstance(handle, Line2D):
+        line = handle.get_linestyle() not in ("None", " ", "", "none")
+        marker = handle.get_marker() not in ("None", " ", "", "none", None)
+        if not (line or marker):
+            return None
+        return (
+            "line",
+            to_rgba(handle.get_color()),
+            handle.get_linestyle() if line else "",
+            round(float(handle.get_linewidth()), 2) if line else 0.0,
+            str(handle.get_marker()) if marker else "",
+        )
+    if isinstance(handle, Patch):
+        return ("patch", to_rgba(handle.get_facecolor()), handle.get_hatch())
+    return None
+
+
+def _legend_twins(legend) -> list[str]:
+    """Entries of one legend with the same text, or whose swatches look alike."""
+    texts = [t.get_text() for t in legend.get_texts()]
+    found = [f"legend entry {t!r} twice" for t in sorted(set(texts)) if texts.count(t) > 1]
+    seen: dict[tuple, str] = {}
+    for text, handle in zip(texts, legend.legend_handles, strict=False):
+        swatch = _swatch(handle)
+        if swatch is None:
+            continue
+        if swatch in seen and seen[swatch] != text:
+            found.append(f"legend entries {seen[swatch]!r} and {text!r} look alike")
+        seen.setdefault(swatch, text)
+    return found
+
+
 def problems(fig: Figure, title: tuple[str, ...], marks: tuple[str, ...] = ()) -> list[str]:
     """What is wrong with a drawn figure (empty when it follows the figure rules).
 
@@ -428,6 +500,15 @@ def problems(fig: Figure, title: tuple[str, ...], marks: tuple[str, ...] = ()) -
     found += [
         f"no legend entry with {m!r}: {labels}" for m in marks if not any(m in t for t in labels)
     ]
+    for legend in [*fig.legends, *(ax.get_legend() for ax in figures.all_axes(fig))]:
+        if legend is not None:
+            found += _legend_twins(legend)
+    found += [
+        f"raw equation label in {text.get_text()[:60]!r}"
+        for text in _texts(fig)
+        if hasattr(text, "get_text") and "eq:" in text.get_text()
+    ]
+    found += [f"raw equation label in legend entry {t!r}" for t in labels if "eq:" in t]
     for k, ax in enumerate(figures.all_axes(fig)):
         name = f"axes {k} ({ax.get_ylabel()[:30]!r})"
         bar = getattr(ax, "_colorbar", None)
@@ -481,6 +562,11 @@ def test_every_figure_follows_the_rules(case: Case, tmp_path: Path) -> None:
     for path, fig in saved:
         name = str(path.resolve().relative_to(tmp_path.resolve()))
         found = problems(fig, case.title, case.marks.get(name, ()))
+        if case.name in RAW_LABELS_ELSEWHERE:
+            raw = [f for f in found if f.startswith("raw equation label")]
+            if raw:
+                warnings.warn(f"{name}: {raw} ({RAW_LABELS_ELSEWHERE[case.name]})", stacklevel=1)
+            found = [f for f in found if f not in raw]
         if found:
             report[name] = found
     assert not report, report
@@ -513,6 +599,19 @@ def test_the_check_sees_each_fault() -> None:
     offset.canvas.draw()
     found = "\n".join(problems(offset, ("ν0 = 0.4",)))
     assert "offset" in found
+
+    twins = figures.new_figure(6, 4)
+    ax = twins.subplots()
+    ax.plot([0, 1], [0, 1], color="k", lw=2, label="uniform")
+    ax.plot([0, 1], [1, 2], color="k", lw=2, label="m = 1")
+    ax.plot([0, 1], [2, 3], color="r", label="node")
+    ax.plot([0, 1], [3, 4], color="r", label="node")
+    ax.set(xlabel="x", ylabel="|Ā| (eq:A_bar)", title="ν0 = 0.4")
+    ax.legend()
+    twins.canvas.draw()
+    found = "\n".join(problems(twins, ("ν0 = 0.4",)))
+    for fault in ("'uniform' and 'm = 1' look alike", "'node' twice", "raw equation label"):
+        assert fault in found, found
 
     crowded = figures.new_figure(2, 2)
     ax = crowded.subplots()
