@@ -241,11 +241,12 @@ def plot_sweep(sweep: Sweep, path: str | Path | None = None) -> tuple[Figure, st
     message = nothing_to_show_message(sweep)
     words = [message] if message is not None else []
     if granular:
+        beta, gamma, _ = (s.split(" ")[0] for s in coefficient_symbols(sweep))
         words.append(
-            "σ_c, β̄, γ̄ are undefined (left blank) where the layering mode is stable."
+            f"σ_c, {beta}, {gamma} are undefined (left blank) where the layering mode is stable."
             if np.any(sweep.unstable)
-            else "No critical wave number anywhere in this sweep: σ_c, β̄, γ̄ are undefined; "
-            "the lower panel shows the dispersion's r2 and r4 instead."
+            else f"No critical wave number anywhere in this sweep: σ_c, {beta}, {gamma} are "
+            "undefined; the lower panel shows the dispersion's r2 and r4 instead."
         )
     text = "\n".join(words)
     branches = not granular or sweep.has_finite_amplitude

@@ -176,7 +176,8 @@ def test_the_picture_names_the_route_of_its_coefficients(tmp_path, route, model,
     labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().texts]
     assert any(label.startswith(beta) for label in labels), labels
     if route == "hydro-reduction":
-        assert not any("β̄" in label or "γ̄" in label for label in labels), labels
+        words = [t.get_text() for ax in fig.axes for t in ax.texts]
+        assert not any("β̄" in w or "γ̄" in w for w in [*labels, *words, title]), (labels, words)
 
 
 def test_table_and_picture_record_how_they_were_made(tmp_path):
