@@ -7,11 +7,12 @@ drawn in the figure and named in the summary:
   densest packing of disks (hexagonal, ν = 0.9069) or the pole of g(ν) if that is lower;
   the paper's and the reduced TDGL reach them at large amplitudes (ν0 ± 2√ε|Ā||ν_q|).
 * **under-resolved**: a hydrodynamic state whose Fourier spectrum has not decayed on the grid.
-  Its :func:`spectral_tail` is, over the fields (ν, m, n, E) that vary, the largest ratio of the
-  last eighth of the resolved modes to the largest mode; above :data:`TAIL_MAX` the state,
-  its stability and its events (folds, branch and Hopf points) depend on N and are not
-  results. Measured at L = 10732.5, e = 0.99, ε = 0.01: N = 32 has tails ≤ 2.3·10⁻⁴ along
-  the m = 1 branch up to ν0 = 0.6; N = 16 reaches 10⁻², N = 8 3·10⁻² with three spurious Hopf
+  Its :func:`spectral_tail` is, over the fields (ν, m, n, E) that vary, the largest ratio of
+  the last eighth of the modes k = 1 … N/2 − 1 (the Nyquist coefficient is pinned) to the
+  largest mode; above :data:`TAIL_MAX` the state, its stability and its events (folds, branch
+  and Hopf points) depend on N and are not results. Measured at L = 10732.5, e = 0.99,
+  ε = 0.01 along the m = 1 branch up to ν0 = 0.6: N = 32 has tails ≤ 4.3·10⁻⁴ and no Hopf
+  point; N = 16 reaches 3·10⁻² and finds a Hopf point; N = 8 reaches 0.3, with three Hopf
   points and ν_max → 1.
 """
 
@@ -43,7 +44,8 @@ def unphysical(nu_min: float, nu_max: float, closure: Closure) -> bool:
 def spectral_tail(z: np.ndarray, points: int) -> float:
     """The spectral tail of a flat state (4N) of N = ``points`` (module docstring)."""
     fields = np.asarray(z, dtype=float).reshape(4, points)
-    modes = np.abs(np.fft.rfft(fields - fields.mean(axis=1, keepdims=True), axis=1))[:, 1:]
+    spectrum = np.abs(np.fft.rfft(fields - fields.mean(axis=1, keepdims=True), axis=1))
+    modes = spectrum[:, 1 : points // 2]  # the Nyquist coefficient is pinned (hydro.steady)
     top = modes.max(axis=1)
     last = modes[:, -max(1, points // 8) :].max(axis=1)
     varies = top > FLOOR * top.max()  # a field constant to round-off (n, say) has no tail

@@ -133,15 +133,17 @@ def test_rows_record_route_closure_and_version_and_no_lock_file_is_left(diagram)
 
 
 def test_spectral_tail_of_a_known_spectrum():
-    """Modes a^k (k = 1 … 7) of N = 16: the last eighth (k = 7, 8) against k = 1 is a^6; a
-    field constant to round-off (the transverse momentum) is not looked at."""
+    """Modes a^k (k = 1 … 7) of N = 16: the last eighth below the pinned Nyquist mode (k = 6,
+    7) against k = 1 is a^5; a field constant to round-off (the transverse momentum) and the
+    Nyquist coefficient are not looked at."""
     from granular_tdgl.compare.diagram_checks import spectral_tail
 
     y = 2 * np.pi * np.arange(16) / 16
     a = 0.5
     smooth = sum(a**k * np.cos(k * y) for k in range(1, 8))
-    z = np.concatenate([0.4 + smooth, 0.1 * smooth, 1e-22 * np.cos(8 * y), 0.5 + 0.2 * smooth])
-    assert spectral_tail(z, 16) == pytest.approx(a**6, rel=1e-12)
+    noise = 1e-22 * np.cos(3 * y)
+    z = np.concatenate([0.4 + smooth, 0.1 * smooth + np.cos(8 * y), noise, 0.5 + 0.2 * smooth])
+    assert spectral_tail(z, 16) == pytest.approx(a**5, rel=1e-12)
     assert spectral_tail(np.concatenate([np.full(16, 0.4)] * 4), 16) == 0.0
 
 
