@@ -51,3 +51,23 @@ def test_header_is_the_schema_and_reads_back(nu_sweep, tmp_path):
         np.testing.assert_array_equal(back["trivial_stable"], sweep.stable[:, 0])
     assert "d" in table.GRANULAR_COLUMNS and "d" not in table.GENERIC_COLUMNS
     np.testing.assert_array_equal(back["beta"], np.full(11, 1.0))
+
+
+def test_reader_skips_comment_lines_and_reads_how_the_table_was_made(nu_sweep, tmp_path):
+    """A ``#`` line (a note added by hand) is skipped; route, g, transport and version read
+    back as text, the same in every row."""
+    from importlib.metadata import version
+
+    path = table.write_csv(nu_sweep, tmp_path / "s.csv")
+    noted = tmp_path / "noted.csv"
+    noted.write_text("# made for the talk\n" + path.read_text())
+    back, plain = table.read_csv(noted), table.read_csv(path)
+    assert tuple(back) == tuple(plain) == table.GRANULAR_COLUMNS
+    np.testing.assert_array_equal(back["amp2_node"], plain["amp2_node"])
+    made = {
+        (r, g, t, v)
+        for r, g, t, v in zip(
+            *(back[n] for n in ("route", "g", "transport", "version")), strict=True
+        )
+    }
+    assert made == {("analytic", "henderson", "paper", version("granular-tdgl"))}
