@@ -24,7 +24,9 @@ def add_options(parser: argparse.ArgumentParser) -> None:
         "--points",
         type=int,
         default=None,
-        help="--model hydro: grid points of the hydrodynamics (even, default 64)",
+        help="--model hydro: grid points of the hydrodynamics (even, default 64); a state "
+        "whose Fourier spectrum has not decayed on them (spectral tail > 1e-3) is flagged "
+        "under-resolved in the table, the figure and the summary: raise --points",
     )
     parser.add_argument(
         "--modes",
