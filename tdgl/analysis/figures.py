@@ -4,7 +4,8 @@
   global backend change, constrained layout (no overlapping text).
 * A title (:func:`title`): what is drawn, then the parameter point and the model
   (:func:`granular_point`, :func:`model_name`: the paper's coefficients or the hydrodynamic
-  ones), wrapped to the figure's width.
+  ones) and, for the bifurcation diagrams, what made it (:func:`made_by`: the installed
+  version), wrapped to the figure's width.
 * Tick labels that show the values themselves, never an offset or a common factor
   (:func:`plain`: plain decimals, or each tick in scientific notation of its own for values
   below 10⁻³ or from 10⁶ on); a figure of :func:`new_figure` applies it whenever it is drawn,
