@@ -25,6 +25,13 @@ COEFFICIENTS = ("sigma_c", "beta", "gamma")
 reduced route's are the DNS's growth rate and :func:`hydro.normal_form`'s β, γ (the ones
 :func:`hydro.tdgl_coefficients` returns, without its d)."""
 
+MADE_BY = ("route", "g", "transport", "version")
+"""The last columns, how a row was made: the coefficient route of a TDGL row (``analytic`` for
+the paper's, ``hydro-reduction`` for the reduced; empty for the hydrodynamics), the closure and
+the version of granular-tdgl."""
+ROUTES = {"hydro": "", "tdgl-paper": "analytic", "tdgl-dns": "hydro-reduction"}
+"""The coefficient route of each model's rows."""
+
 
 @dataclass(frozen=True)
 class Request:
@@ -63,8 +70,12 @@ class Request:
             "leading_eigenvalue",
             "event",
             "outside_closure",
+            "unphysical",
+            "spectral_tail",
+            "resolved",
             *fixed,
             "points",
+            *MADE_BY,
         ]
 
 
@@ -111,7 +122,7 @@ def request_from(
         got = ", ".join(f"--{n}" for n in ranges) or "none"
         msg = (
             "with --model hydro exactly one of --nu0, --e, --eps, --box must be a range "
-            f"START:STOP (got {got})"
+            f"START:STOP[:COUNT] (got {got})"
         )
         raise ValueError(msg)
     parameter = ranges[0]

@@ -4,7 +4,8 @@
   global backend change, constrained layout (no overlapping text).
 * A title (:func:`title`): what is drawn, then the parameter point and the model
   (:func:`granular_point`, :func:`model_name`: the paper's coefficients or the hydrodynamic
-  ones), wrapped to the figure's width.
+  ones) and, for the bifurcation diagrams, what made it (:func:`made_by`: the installed
+  version), wrapped to the figure's width.
 * Tick labels that show the values themselves, never an offset or a common factor
   (:func:`plain`: plain decimals, or each tick in scientific notation of its own for values
   below 10⁻³ or from 10⁶ on); a figure of :func:`new_figure` applies it whenever it is drawn,
@@ -107,8 +108,25 @@ def new_figure(width: float, height: float) -> Figure:
 
 
 def model_name(route: str) -> str:
-    """The model of a granular figure for a coefficient route (see :data:`MODELS`)."""
-    return MODELS[route]
+    """The model of a granular figure for a coefficient route (see :data:`MODELS`); a route of
+    another name is named as given."""
+    return MODELS.get(route, f"coefficients of the route {route!r}")
+
+
+def version() -> str:
+    """The installed version of granular-tdgl (``"unknown"`` if it is not installed)."""
+    from importlib.metadata import PackageNotFoundError
+    from importlib.metadata import version as installed
+
+    try:
+        return installed("granular-tdgl")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+def made_by() -> str:
+    """``"granular-tdgl 0.1.0"``: what made a figure or table, for its title or header."""
+    return f"granular-tdgl {version()}"
 
 
 def _value(value: float | str) -> str:

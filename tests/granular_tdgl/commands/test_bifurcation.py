@@ -120,6 +120,11 @@ def test_out_directory_gets_diagram_png_and_csv(tmp_path, capsys, slash):
     directory = tmp_path / "results"
     directory.mkdir()
     out = f"{directory}/" if slash else str(directory)  # a separator at the end, or none
+    if not slash:  # the name alone says where: a prefix that is a directory is refused
+        assert main(["bifurcation", "--e", "0.5:1:6", "--nu0", "0.3", "--out", out]) == 2
+        assert f"write --out {directory}/" in capsys.readouterr().err
+        assert not list(directory.iterdir())
+        out = f"{directory}/"
     assert main(["bifurcation", "--e", "0.5:1:6", "--nu0", "0.3", "--out", out]) == 0
     assert sorted(p.name for p in directory.iterdir()) == ["diagram.csv", "diagram.png"]
     assert (directory / "diagram.csv").read_text().startswith("nu0,e,eps")
@@ -148,3 +153,85 @@ def test_installed_command_refuses_huge_count(tmp_path):
     assert "Traceback" not in done.stderr
     assert "--nu0" in done.stderr and HUGE in done.stderr and "MiB" in done.stderr
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    ("route", "model", "beta"),
+    [
+        ("numeric", "paper's coefficients (LAPACK route)", "β̄"),
+        ("hydro-reduction", "hydrodynamic coefficients", "β (coefficient"),
+    ],
+)
+def test_the_picture_names_the_route_of_its_coefficients(tmp_path, route, model, beta):
+    """The title names the route the sweep used (its result's ``route``), not Table 2's closed
+    forms; the coefficient legend uses that route's symbols."""
+    from tdgl.analysis import figures
+
+    argv = ["bifurcation", "--nu0", "0.35:0.6:5", "--route", route, "--no-progress"]
+    with figures.collect() as saved:
+        assert main([*argv, "--out", str(tmp_path / "x")]) == 0
+    ((_, fig),) = saved
+    title = fig.get_suptitle().replace("\n", " ")
+    assert model in title and "closed forms" not in title
+    labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().texts]
+    assert any(label.startswith(beta) for label in labels), labels
+    if route == "hydro-reduction":
+        words = [t.get_text() for ax in fig.axes for t in ax.texts]
+        assert not any("β̄" in w or "γ̄" in w for w in [*labels, *words, title]), (labels, words)
+
+
+def test_table_and_picture_record_how_they_were_made(tmp_path):
+    """Route, closure and version are in every row of the CSV and in the figure's title; a
+    --g luding table differs from the default one there."""
+    import csv
+    from importlib.metadata import version
+
+    from tdgl.analysis import figures
+
+    made = {}
+    for name, extra in (("default", []), ("luding", ["--g", "luding"])):
+        argv = ["bifurcation", "--nu0", "0.35:0.6:4", *extra, "--out", str(tmp_path / name)]
+        with figures.collect() as saved:
+            assert main(argv) == 0
+        with (tmp_path / f"{name}.csv").open(newline="") as handle:
+            rows = list(csv.DictReader(handle))
+        made[name] = {(r["route"], r["g"], r["transport"], r["version"]) for r in rows}
+        title = saved[0][1].get_suptitle().replace("\n", " ")
+        assert f"granular-tdgl {version('granular-tdgl')}" in title
+        assert f"g = {name if extra else 'henderson'}" in title
+    assert made["default"] == {("analytic", "henderson", "paper", version("granular-tdgl"))}
+    assert made["luding"] == {("analytic", "luding", "paper", version("granular-tdgl"))}
+    generic = ["bifurcation", "--sigma=-1:1:5", "--beta", "1", "--out", str(tmp_path / "s")]
+    assert main(generic) == 0
+    with (tmp_path / "s.csv").open(newline="") as handle:
+        assert {r["version"] for r in csv.DictReader(handle)} == {version("granular-tdgl")}
+
+
+@pytest.mark.parametrize(
+    ("out", "written"),
+    [("diagram.png", "diagram"), ("d.csv", "d"), ("sub/x", "sub/x"), ("sub/", "sub/diagram")],
+)
+def test_out_is_read_from_the_name_alone(tmp_path, monkeypatch, out, written):
+    """--out NAME.png writes NAME.png and NAME.csv (not NAME.png.png); DIR/ writes
+    DIR/diagram.*; nothing else (no lock file) is left in the folder."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["bifurcation", "--nu0", "0.35:0.6:4", "--out", out]) == 0
+    expected = {Path(written + ".png"), Path(written + ".csv")}
+    assert {p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file()} == expected
+
+
+def test_one_range_syntax_for_both_models(tmp_path, capsys):
+    """START:STOP means COUNT = 61 in both models (the tdgl sweep refused it), a malformed range
+    is refused naming the option in both, and --help says what COUNT does for each model."""
+    assert main(["bifurcation", "--nu0", "0.35:0.6", "--out", str(tmp_path / "a")]) == 0
+    assert len((tmp_path / "a.csv").read_text().splitlines()) == 1 + 61
+    for model in (["--model", "tdgl"], ["--model", "hydro", "--box", "1e4"]):
+        for bad in ("0.35:0.38:", "0.35:0.38:1", "0.35:0.36:0.37:4", ":0.38"):
+            code = main(["bifurcation", *model, "--nu0", bad, "--out", str(tmp_path / "b")])
+            err = capsys.readouterr().err
+            assert code == 2 and f"--nu0 {bad!r}" in err, (model, bad, err)
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["bifurcation", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "START:STOP for COUNT = 61" in text and "--model hydro: the points of the" in text
+    assert "--sigma=-0.5:0.5:201" in text
