@@ -13,6 +13,7 @@ as the closure table runs it) and, from the measured rate, of one layering run. 
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import statistics
 import time
@@ -58,15 +59,15 @@ def main(argv: list[str] | None = None) -> int:
         rows.append((n, measured[1], measured[2]))
         print(f"N = {n}: {measured[1]:.3g} / {measured[2]:.3g} particle-steps/s (1 / 2 threads)")
     n_point = 2000 if 2000 in per_strain else sizes[0]
-    one = dict(rows)[n_point] if False else next(r for r in rows if r[0] == n_point)
-    best = max(one[1], one[2])
+    best = max(next(r for r in rows if r[0] == n_point)[1:])
     point_seconds = n_point * per_strain[n_point] * BASE_STATE_STRAIN / best
     lines = [
         "# The particle engine's speed (generated)",
         "",
         f"`python -m benchmarks.particles` on {platform.machine()}, {platform.system()} "
-        f"{platform.release()}, python {platform.python_version()}; a shared machine: compare "
-        "only ratios from one run.",
+        f"{platform.release()}, python {platform.python_version()}, load average "
+        f"{os.getloadavg()[0]:.1f} at the end; a shared machine: compare only ratios from one run "
+        "(OpenMP threads lose when another process holds a core).",
         "",
         f"e = {POINT['e']}, ν0 = {POINT['nu0']}, stiffness 1e5, t_c/25 per step; median of "
         f"{BLOCKS} blocks of strain 0.5 after one warm-up block.",
