@@ -4,9 +4,10 @@ The conventions (title with the parameter point and model, plain tick labels, la
 bars, marked stops and caps) are those of :mod:`tdgl.analysis.figures`. Axes: ξ = εx and
 ζ = εy are the long scales of eq:long_scales_d (scaled lengths), x and y are in particle
 diameters, τ = ε²t is the scaled time. 2D panels keep the domain's aspect ratio and the
-figure is shaped to it (no empty bands); the area fraction is drawn as its deviation
-δν = ν − ν0 (ν itself differs from ν0 only in the sixth digit early in a run); the phase is
-drawn only where |Ā| is well above round-off.
+figure is shaped to it (no empty bands; the two panels of a domain wider than tall one above
+the other); the area fraction is drawn as its deviation δν = ν − ν0 (ν itself differs from
+ν0 only in the sixth digit early in a run); the phase is drawn only where |Ā| is well above
+round-off.
 """
 
 from __future__ import annotations
@@ -41,8 +42,10 @@ MARGIN = (3.6, 1.2)
 then trimmed to what they take (:func:`tdgl.analysis.figures.fit_images`)."""
 
 
-def _image_figure(aspect: float, panels: int) -> tuple[Figure, str]:
-    """A figure for ``panels`` images side by side of a domain with height/width ``aspect``.
+def _image_figure(aspect: float, panels: int) -> tuple[Figure, str, bool]:
+    """A figure for ``panels`` images of a domain with height/width ``aspect``: side by side,
+    or one above the other when the domain is wider than tall (a row of wide panels would be
+    a strip); and whether they are stacked.
 
     The image box keeps the aspect ratio (so the figure has no empty bands) unless it is more
     extreme than 1:4; then the panels are boxes of their own shape ("auto").
@@ -53,8 +56,10 @@ def _image_figure(aspect: float, panels: int) -> tuple[Figure, str]:
         width, height = (
             (width, width * aspect) if width * aspect <= height else (height / aspect, height)
         )
-    fig = figures.new_figure(panels * (width + MARGIN[0]), height + MARGIN[1])
-    return fig, "equal" if fixed else "auto"
+    stacked = panels > 1 and aspect < 1.0
+    rows, columns = (panels, 1) if stacked else (1, panels)
+    size = (columns * (width + MARGIN[0]), rows * (height + MARGIN[1]))
+    return figures.new_figure(*size), "equal" if fixed else "auto", stacked
 
 
 def plot_amplitude(
@@ -86,18 +91,18 @@ def plot_amplitude(
         for ax, label in ((left, AMPLITUDE), (right, PHASE)):
             ax.set(xlabel=ZETA, ylabel=label)
     else:
-        fig, aspect = _image_figure(lengths[1] / lengths[0], 2)
+        fig, aspect, stacked = _image_figure(lengths[1] / lengths[0], 2)
         extent = (0, lengths[0], 0, lengths[1])
         panels = (
             (magnitude, AMPLITUDE, {"cmap": "viridis"}),
             (phase, PHASE, {"cmap": "twilight", "vmin": -np.pi, "vmax": np.pi}),  # cyclic
         )
-        images = fig.subplots(1, 2)
+        images = fig.subplots(2, 1) if stacked else fig.subplots(1, 2)
         for ax, (values, label, colours) in zip(images, panels, strict=True):
             image = ax.imshow(values.T, origin="lower", extent=extent, aspect=aspect, **colours)
             ax.set(xlabel=XI, ylabel=ZETA)
             figures.colorbar(fig, image, ax, label)
-        figures.fit_images(fig, list(images))
+        figures.fit_images(fig, list(images), column=stacked)
     figures.title(fig, what, point)
     return figures.save(fig, path, dpi=100)
 
@@ -120,7 +125,7 @@ def plot_area_fraction(
         x = field.xi / field.eps
         dx, dy = x[1] - x[0], y[1] - y[0]  # cell centres of a regular grid: an image
         extent = (x[0] - dx / 2, x[-1] + dx / 2, y[0] - dy / 2, y[-1] + dy / 2)
-        fig, aspect = _image_figure((extent[3] - extent[2]) / (extent[1] - extent[0]), 1)
+        fig, aspect, _ = _image_figure((extent[3] - extent[2]) / (extent[1] - extent[0]), 1)
         ax = fig.subplots()
         top = float(np.abs(delta).max()) or 1.0
         colours = {"cmap": "RdBu_r", "vmin": -top, "vmax": top, "interpolation": "nearest"}

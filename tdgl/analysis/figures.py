@@ -10,8 +10,8 @@
   (:func:`plain`: plain decimals, or each tick in scientific notation of its own for values
   below 10⁻³ or from 10⁶ on); a figure of :func:`new_figure` applies it whenever it is drawn,
   and :func:`save` to any figure, so a plot cannot forget it.
-* Colour bars with a label, as tall as the image they belong to (:func:`colorbar`); a row of
-  fixed-aspect images without empty bands around it (:func:`fit_images`).
+* Colour bars with a label, as tall as the image they belong to (:func:`colorbar`); a row or
+  column of fixed-aspect images without empty bands around it (:func:`fit_images`).
 * Stops and caps drawn where they lie and named in the legend (:func:`mark_level`,
   :func:`mark_time`), or named in the legend when they lie far off the data; legends that
   would cover curves go below the axes (:func:`legend_below`).
@@ -247,26 +247,27 @@ def save(fig: Figure, path: str | Path, dpi: int = 120) -> Path:
     return path
 
 
-def fit_images(fig: Figure, images: list[Axes]) -> None:
-    """Trim the figure to a row of fixed-aspect panels: no empty band beside or above them.
+def fit_images(fig: Figure, images: list[Axes], column: bool = False) -> None:
+    """Trim the figure to a row (or a ``column``) of fixed-aspect panels: no empty band beside,
+    above or between them.
 
     Constrained layout gives each panel a box of the figure's shape; a fixed aspect ratio then
     uses only part of it. The figure is narrowed to the panels with their labels and colour
-    bars side by side (:data:`FIT_PAD` apart) and lowered by the height no panel uses; twice,
-    since the layout moves with the size. Call it before :func:`title`, which wraps to the
-    final width.
+    bars side by side (:data:`FIT_PAD` apart; for a column: to the widest panel) and lowered by
+    the height no panel uses (for a column: by what each leaves); twice, since the layout moves
+    with the size. Call it before :func:`title`, which wraps to the final width.
     """
     for _ in range(2):
         _settle(fig)
         renderer = fig.canvas.get_renderer()
         width, height = fig.get_size_inches()
-        needed = sum(ax.get_tightbbox(renderer).width for ax in images) / fig.dpi
-        spare_height = height * min(
-            ax.get_position(original=True).height - ax.get_position().height for ax in images
-        )
-        fig.set_size_inches(
-            min(width, needed + FIT_PAD * (len(images) + 1)), height - spare_height
-        )
+        widths = [ax.get_tightbbox(renderer).width / fig.dpi for ax in images]
+        spare = [ax.get_position(original=True).height - ax.get_position().height for ax in images]
+        if column:
+            needed, spare_height = max(widths) + 2 * FIT_PAD, height * sum(spare)
+        else:
+            needed, spare_height = sum(widths) + FIT_PAD * (len(images) + 1), height * min(spare)
+        fig.set_size_inches(min(width, needed), height - spare_height)
 
 
 def _settle(fig: Figure) -> None:
