@@ -46,7 +46,7 @@ def main(out: Path) -> None:
                 transform=ax.get_xaxis_transform(),
                 label="d̄1 < −1e-3 (Table 2): ill-posed",
             )
-            ax.legend(fontsize=7, loc="upper right")
+            figures.legend_below(fig, ax, columns=1)
     axes[-1].set_xlabel("τ = ε²t (scaled time)")
     figures.title(
         fig,

@@ -170,8 +170,9 @@ def plot(data: dict[str, object], out: Path) -> None:
                     ax.annotate(
                         f"{z:.4f}",
                         (z, 0),
-                        xytext=(3, 6),
+                        xytext=(-3, 6),  # above zero left of a rising curve's crossing
                         textcoords="offset points",
+                        ha="right",
                         fontsize=7,
                         color=colour,
                     )
@@ -182,8 +183,9 @@ def plot(data: dict[str, object], out: Path) -> None:
                     f"paper {paper}",
                     (paper, 1),
                     xycoords=("data", "axes fraction"),
-                    xytext=(3, -12),
+                    xytext=(-3, -12),  # left of the line: the zero lies just right of it
                     textcoords="offset points",
+                    ha="right",
                     fontsize=7,
                 )
             ax.axvline(data["onset"], color="k", lw=0.6)
@@ -197,8 +199,8 @@ def plot(data: dict[str, object], out: Path) -> None:
         axes[-1, column].set_xlabel("area fraction ν0")
     figures.title(
         fig,
-        "TDGL coefficients against ν0 (Fig. fig:beta_gamma): lines the closed forms (Table 2), "
-        "markers LAPACK (eqs. all_beta, all_gamma, all_d)",
+        "TDGL coefficients against ν0 (the paper's Fig. 3): lines the closed forms (Table 2), "
+        "markers LAPACK (the paper's eqs. (48), (59), (47))",
         f"granular shear flow e = {E}, ε = {EPS}, ν0 swept; grey: layering mode stable (no "
         f"q_c), evaluated at q_ref = {data['q_ref']:.4f}; white: at q_c(ν0); black line: onset "
         f"ν0 = {data['onset']:.4f}; dotted: sign changes; dashed: the paper's thresholds",

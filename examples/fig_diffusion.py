@@ -28,6 +28,8 @@ from tdgl.analysis import figures
 
 E, NU0, EPS = 0.99, 0.4, 0.01
 TAU_MAX = 1.2
+NUMBERS = {"d1": 64, "d2": 65}
+"""The paper's printed equation numbers of d1(τ) (eq:all_d1) and d2(τ) (eq:all_d2)."""
 DEFAULT_OUT = Path(__file__).resolve().parents[1] / "docs" / "figures" / "fig_diffusion.png"
 
 
@@ -101,7 +103,7 @@ def plot(data: dict[str, object], out: Path) -> None:
             mfc="none",
             color=colour,
             ms=4,
-            label=label + " (LAPACK, eq:all_" + name + ")",
+            label=f"{label} (LAPACK, the paper's eq. ({NUMBERS[name]}))",
         )
         values = np.abs(data[name])
         bottom.semilogy(
@@ -135,7 +137,7 @@ def plot(data: dict[str, object], out: Path) -> None:
     poles = data["poles"]
     figures.title(
         fig,
-        "The hybrid equation's ξ-coefficients d̄1(τ), d̄2(τ) (Fig. fig:diffusion): "
+        "The hybrid equation's ξ-coefficients d̄1(τ), d̄2(τ) (the paper's Fig. 5): "
         f"{len(poles)} poles (black) in τ ∈ [{poles[0]:.4f}, {poles[-1]:.4f}]; "
         "orange: d̄1 < 0 (ill posed)",
         f"granular shear flow {figures.granular_point(E, NU0, EPS)}, q_x = q_c = "
@@ -147,7 +149,7 @@ def plot(data: dict[str, object], out: Path) -> None:
     for ax in (top, bottom):
         ax.set_xlabel("τ = ε²t (scaled time)")
     bottom.set_ylabel(r"$|\bar d_1|$, $|\bar d_2|$ (log scale)")
-    bottom.legend(fontsize=7, loc="lower left", ncol=2)
+    bottom.legend(fontsize=7, loc="upper right", ncol=2)
     out.parent.mkdir(parents=True, exist_ok=True)
     figures.save(fig, out, dpi=100)
 

@@ -56,10 +56,18 @@ def plot(data: dict[str, np.ndarray | float], out: Path) -> None:
     fig = figures.new_figure(6.5, 4.2)
     ax = fig.subplots()
     ax.plot(
-        data["q_line"], data["analytic"], "k-", lw=1.2, label=r"$r_2q^2 + r_4q^4$ (eq:dispersion)"
+        data["q_line"],
+        data["analytic"],
+        "k-",
+        lw=1.2,
+        label=r"$r_2q^2 + r_4q^4$ (the paper's eq. (31))",
     )
     ax.plot(
-        data["q_line"], data["reduced"], "C0--", lw=1, label=r"$\sigma_2^{(1)}(q)$ (eq:sigma2_ap)"
+        data["q_line"],
+        data["reduced"],
+        "C0--",
+        lw=1,
+        label=r"$\sigma_2^{(1)}(q)$ (the paper's eq. (156))",
     )
     ax.plot(
         data["q_markers"],
@@ -67,14 +75,14 @@ def plot(data: dict[str, np.ndarray | float], out: Path) -> None:
         "o",
         mfc="none",
         color="C3",
-        label="LAPACK, eq:eigen_pb",
+        label="LAPACK, the paper's eq. (29)",
     )
     ax.axvline(data["q_c"], color="k", ls=":", lw=0.8)
     ax.axvline(data["q_c_numeric"], color="C3", ls=":", lw=0.8)
     ax.annotate(
         f"$q_c$ = {data['q_c']:.4f} (closed)\n{data['q_c_numeric']:.4f} (LAPACK)\npaper: 0.057",
         (data["q_c"], data["sigma_c"]),
-        xytext=(0.035, -0.9e-4),
+        xytext=(0.025, -0.9e-4),
         fontsize=8,
         arrowprops={"arrowstyle": "->", "lw": 0.6},
     )
@@ -83,7 +91,7 @@ def plot(data: dict[str, np.ndarray | float], out: Path) -> None:
     ax.set_ylabel(r"growth rate $\sigma(q)/\varepsilon^2$ (per unit τ = ε²t)")
     figures.title(
         fig,
-        "Dispersion of the layering mode (Fig. fig:dispersion)",
+        "Dispersion of the layering mode (the paper's Fig. 2)",
         f"granular shear flow {figures.granular_point(E, NU0, EPS)}; paper's closed forms and "
         "LAPACK",
     )

@@ -58,7 +58,7 @@ def plot(data: dict[str, np.ndarray | float], out: Path) -> None:
     fig = figures.new_figure(8, 6)
     axes = fig.subplots(2, 2, sharex=True)
     for i, (ax, label) in enumerate(zip(axes.ravel(), COMPONENTS, strict=True)):
-        ax.plot(data["q_line"], data["analytic"][:, i], "k-", lw=1, label="eq:varphiq_ap")
+        ax.plot(data["q_line"], data["analytic"][:, i], "k-", lw=1, label="the paper's eq. (164)")
         ax.plot(
             data["q_markers"],
             data["numeric"][:, i],
@@ -78,9 +78,9 @@ def plot(data: dict[str, np.ndarray | float], out: Path) -> None:
         ax.set_xlabel("q (scaled wave number; k = εq)")
     figures.title(
         fig,
-        f"Right layering eigenvector (Fig. fig:egvectors_ap); dotted: q_c = {data['q_c']:.4f}",
+        f"Right layering eigenvector (the paper's Fig. 6); dotted: q_c = {data['q_c']:.4f}",
         f"granular shear flow {figures.granular_point(E, NU0, EPS)}: the paper's closed form "
-        "eq:varphiq_ap (corrected, docs/errata.md) and LAPACK",
+        "eq. (164) (corrected, docs/errata.md) and LAPACK",
     )
     out.parent.mkdir(parents=True, exist_ok=True)
     figures.save(fig, out, dpi=100)

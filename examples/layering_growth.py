@@ -178,7 +178,7 @@ def plot(run: dict[str, object], out: Path) -> None:
         )
     ax_a.set_xlabel("ζ = εy (scaled length across the flow)")
     ax_a.set_ylabel("|A| (scaled amplitude)")
-    ax_a.legend(fontsize=7, ncol=2)
+    figures.legend_below(fig, ax_a)
     for sign in (-1, 1):
         ax_s.axvline(sign * run["k_max"], color="C3", lw=0.8)
     ax_s.set_xlim(-6 * run["k_max"], 6 * run["k_max"])
@@ -226,7 +226,7 @@ def plot(run: dict[str, object], out: Path) -> None:
         if run["model"] == "granular"
         else f"generic model {terms}"
     )
-    figures.title(fig, "1D layering TDGL (eq:GL5_red) from seeded noise", point)
+    figures.title(fig, "1D layering TDGL (the paper's eq. (61)) from seeded noise", point)
     out.parent.mkdir(parents=True, exist_ok=True)
     figures.save(fig, out, dpi=100)
 

@@ -181,9 +181,9 @@ def plot(data: dict, out: Path) -> None:
     figures.title(
         fig,
         f"The 2D question: shearing-box DNS ({nx} × {ny} modes, box {lx:.5g} × {ly:.5g} "
-        "particle diameters) against the hybrid TDGL eq:hybrid_GL5_red from one Ā(ξ)",
+        "particle diameters) against the hybrid TDGL, the paper's eq. (69), from one Ā(ξ)",
         figures.granular_point(E, NU0, EPS)
-        + "; DNS: eq:hy1–eq:hy4; TDGL: "
+        + "; DNS: the paper's eqs. (1)–(3); TDGL: "
         + figures.model_name("analytic")
         + ", and the hydrodynamic σ, d, β, γ",
     )

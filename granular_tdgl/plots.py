@@ -31,7 +31,7 @@ XI = "ξ = εx (scaled length along the flow)"
 ZETA = "ζ = εy (scaled length across the flow)"
 X = "x (particle diameters, along the flow)"
 Y = "y (particle diameters, across the flow)"
-AMPLITUDE = "|Ā| (scaled amplitude, eq:A_bar)"
+AMPLITUDE = "|Ā| (scaled amplitude, the paper's eq. (50))"
 PHASE = "arg Ā (rad)"
 
 

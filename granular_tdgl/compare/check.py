@@ -417,7 +417,7 @@ def _figures(args, q, dns, lc, run, paper, tdgls, tau_end) -> None:
 
     where = figures.granular_point(args.e, args.nu0, args.eps)
     point = (
-        f"granular hydrodynamics eq:hy1–hy4 at {where}; box 2π/(εq), q = {q:.4g}, "
+        f"granular hydrodynamics (the paper's eqs. (1)–(3)) at {where}; box 2π/(εq), q = {q:.4g}, "
         f"{dns.points} points, {dns.closure.label}; TDGL: paper's coefficients (Table 2), "
         "hydrodynamic (reduced) ones"
     )
@@ -427,7 +427,7 @@ def _figures(args, q, dns, lc, run, paper, tdgls, tau_end) -> None:
 
     fig = figures.new_figure(8.5, 5.0)
     ax = fig.add_subplot()
-    ax.semilogy(run.tau, amplitude, "k-", lw=2, label="DNS (eq:hy1–hy4)")
+    ax.semilogy(run.tau, amplitude, "k-", lw=2, label="DNS (the paper's eqs. (1)–(3))")
     ax.plot(run.tau[-1], amplitude[-1], "ko", ms=6, mfc="none", label=stop)
     for t, style in zip(tdgls, ("C3--", "C0-."), strict=True):
         ax.semilogy(t.tau, t.amplitude, style, label=t.label)
@@ -440,7 +440,7 @@ def _figures(args, q, dns, lc, run, paper, tdgls, tau_end) -> None:
         ax.plot(tau_w, a_w, "ks", ms=6, mfc="none", label=weak)
     figures.mark_time(ax, tau_end, f"--tau-end = {tau_end:.6g}: end of the computed span")
     ax.set_xlabel("τ = ε²t (scaled time)")
-    ax.set_ylabel("|Ā| (scaled amplitude, TDGL normalisation eq:A_bar)")
+    ax.set_ylabel("|Ā| (scaled amplitude, TDGL normalisation of the paper's eq. (50))")
     figures.legend_below(fig, ax)
     figures.title(fig, "Amplitude of the layering mode: hydrodynamics against the TDGL", point)
     figures.save(fig, args.out / "amplitude.png")

@@ -44,7 +44,7 @@ def parameter_point(scene: Scene, swept: dict[str, str] | None = None) -> str:
         return swept.get(f"model.{key}", f"{number:.4g}")
 
     if scene.is_box:
-        kind = "shearing-box DNS of eq:hy1–eq:hy4"
+        kind = "shearing-box DNS of the paper's eqs. (1)–(3)"
         return (
             f"granular shear flow {granular_point(m.e, m.nu0, m.eps)} ({m.closure.label}): {kind}"
         )

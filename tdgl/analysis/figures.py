@@ -45,8 +45,9 @@ MODELS = {
 }
 """The model behind a granular figure, by coefficient route (``model.route``)."""
 
-FAR = 1e3
-"""A stop or cap more than this factor beyond the data is named in the legend, not drawn."""
+FAR = 10.0
+"""A stop or cap more than this factor beyond the data is named in the legend, not drawn
+(drawn a few decades off, it leaves the data a strip at the bottom of the axes)."""
 
 LAYOUT_PASSES = 8
 """Most layout passes before a figure is saved (they stop once no axes moves by ½ pixel)."""

@@ -9,7 +9,10 @@ Each :class:`Case` runs one command (small settings) in-process inside
   a y label; every colour bar has a label;
 * no axis shows an offset or a common factor (``get_offset() == ""``);
 * no axes is empty (each plots finite data in data coordinates; a text panel holds text);
-* no two pieces of text overlap and none leaves the figure;
+* no two pieces of text overlap and none leaves the figure; no text or legend inside an axes
+  lies on one of its lines;
+* the figure is no strip (width:height within :data:`STRIP`) and no axes is mostly empty
+  (the box around its data covers :data:`FILLED` of it or more);
 * the stops and caps the case names are in the legends;
 * no legend has two entries of the same text or two that look alike (the same colour, line
   style, width and marker), and no text shows a raw equation label (``eq:``).
@@ -321,7 +324,7 @@ CASES = [
         "hydro-check small",
         lambda out: cli("hydro-check", "--points", "16", "--out", str(out / "hc")),
         ("hc/amplitude.png", "hc/growth.png", "hc/profiles.png"),
-        (*GRANULAR, "hydrodynamic", "hy1–hy4"),
+        (*GRANULAR, "hydrodynamic", "the paper's eqs. (1)–(3)"),
         {
             "hc/amplitude.png": ("DNS ends at τ", "--nu-max", "blow-up at τ", "--tau-end"),
             "hc/growth.png": ("DNS ends at τ",),
@@ -344,25 +347,14 @@ CASES = [
 ]
 
 
-RAW_LABELS_ELSEWHERE = {
-    "run granular_layering_1d --quick": "granular_tdgl/plots.py",
-    "run cubic_quintic_1d --quick": "granular_tdgl/plots.py",
-    "run cubic_quintic_2d --quick": "granular_tdgl/plots.py",
-    "run from_file_1d --quick": "granular_tdgl/plots.py",
-    "run plane_wave_1d --quick": "granular_tdgl/plots.py",
-    "run shearing_box --quick": "granular_tdgl/scene/views.py, granular_tdgl/plots.py",
-    "run default --quick (2D, reaches time.end)": "granular_tdgl/plots.py",
-    "run stopped at the validity bound": "granular_tdgl/plots.py",
-    "run with the hydrodynamic coefficients": "granular_tdgl/plots.py",
-    "hydro-check small": "granular_tdgl/compare/check.py",
-    "examples/fig_dispersion.py": "examples/fig_dispersion.py",
-    "examples/fig_diffusion.py": "examples/fig_diffusion.py",
-    "examples/fig_egvectors.py": "examples/fig_egvectors.py",
-    "examples/layering_growth.py": "examples/layering_growth.py",
-    "examples/shearing_box_2d.py": "examples/shearing_box_2d.py",
+KNOWN_FAULTS = {
+    "examples/shear_bands_2d.py": {
+        "axes 8 is mostly empty": "the ξ-coherence C is drawn on its whole range [0, 1] "
+        "(1: bands along the flow), so that the run's C near 0.1 reads as no bands at all",
+    },
 }
-"""Cases whose figures still show raw equation labels (``eq:``), and where they are written:
-reported as a warning, not a failure, until those texts are rewritten (then drop the entry)."""
+"""Faults a case's figures keep on purpose, by case and a fragment of the fault, with the
+reason: reported as a warning, not a failure."""
 
 
 def _titles(fig: Figure) -> str:
@@ -476,6 +468,84 @@ def _legend_twins(legend) -> list[str]:
     return found
 
 
+STRIP = 3.0
+"""Widest width:height (or height:width) of a figure: beyond it the figure is a strip, mostly
+empty on a 16:9 slide or a page."""
+FILLED = 0.25
+"""Least fraction of an axes' area the box around its data must cover (else the axes is
+mostly empty: the data squashed into a corner by a far limit or mark)."""
+
+
+def _data_box(ax):
+    """The display-coordinate box around what the axes draws in data coordinates (lines,
+    images, collections; spans and marks in axes coordinates are not data), or None."""
+    from matplotlib.transforms import Bbox
+
+    boxes = []
+    for line in ax.get_lines():
+        points = np.asarray(line.get_xydata(), dtype=float)
+        points = points[np.isfinite(points).all(axis=1)] if points.size else points
+        if line.get_transform() is ax.transData and len(points):
+            boxes.append(Bbox([points.min(axis=0), points.max(axis=0)]))
+    for image in ax.images:
+        x0, x1, y0, y1 = image.get_extent()
+        boxes.append(Bbox([[min(x0, x1), min(y0, y1)], [max(x0, x1), max(y0, y1)]]))
+    for collection in ax.collections:
+        limits = collection.get_datalim(ax.transData)
+        if np.isfinite(limits.get_points()).all() and limits.width >= 0:
+            boxes.append(limits)
+    if not boxes:
+        return None
+    return Bbox.union(boxes).transformed(ax.transData)
+
+
+def _coverage(ax) -> float:
+    """Fraction of the axes' area inside the box around its data (a flat or point-like extent
+    counts as filling that direction: a constant curve is not an empty axes)."""
+    box = _data_box(ax)
+    if box is None:
+        return 1.0
+    frame = ax.bbox
+    fractions = []
+    for low, high, frame_low, frame_high in (
+        (box.x0, box.x1, frame.x0, frame.x1),
+        (box.y0, box.y1, frame.y0, frame.y1),
+    ):
+        if high - low < 1.0:  # under a pixel: a flat extent
+            fractions.append(1.0)
+            continue
+        inside = min(high, frame_high) - max(low, frame_low)
+        fractions.append(max(inside, 0.0) / (frame_high - frame_low))
+    return fractions[0] * fractions[1]
+
+
+def _texts_on_lines(ax, renderer) -> list[str]:
+    """Text and legends inside the axes that a drawn line of the axes passes through."""
+    from matplotlib.legend import Legend
+    from matplotlib.text import Text
+    from matplotlib.transforms import Bbox
+
+    found = []
+    texts = [t for t in ax.texts if t.get_visible() and t.get_text()]
+    legend = ax.get_legend()
+    pieces = [*texts, *([legend] if legend is not None and legend.get_visible() else [])]
+    lines = [ln for ln in ax.get_lines() if ln.get_visible() and ln.get_linestyle() != "None"]
+    for piece in pieces:
+        extent = (Text.get_window_extent if isinstance(piece, Text) else Legend.get_window_extent)(
+            piece, renderer
+        )  # an annotation's text without its arrow, which is meant to reach the line
+        box = Bbox.intersection(extent, ax.bbox)
+        if box is None or box.width < 1 or box.height < 1:
+            continue
+        for line in lines:
+            path = line.get_transform().transform_path(line.get_path())
+            if path.intersects_bbox(box, filled=False):
+                label = piece.get_text()[:40] if hasattr(piece, "get_text") else "legend"
+                found.append(f"text {label!r} lies on the line {line.get_label()[:40]!r}")
+                break
+    return found
+
+
 def problems(fig: Figure, title: tuple[str, ...], marks: tuple[str, ...] = ()) -> list[str]:
     """What is wrong with a drawn figure (empty when it follows the figure rules).
 
@@ -533,6 +603,15 @@ def problems(fig: Figure, title: tuple[str, ...], marks: tuple[str, ...] = ()) -
             offset = axis.get_major_formatter().get_offset()
             if offset or axis.get_offset_text().get_text():
                 found.append(f"{name}: offset {offset!r} on the {axis.axis_name} axis")
+    width, height = fig.get_size_inches()
+    if max(width / height, height / width) > STRIP:
+        found.append(f"the figure is a strip: {width:.3g} × {height:.3g} inches")
+    for k, ax in enumerate(figures.all_axes(fig)):
+        if ax.axison and getattr(ax, "_colorbar", None) is None:
+            covered = _coverage(ax)
+            if covered < FILLED:
+                found.append(f"axes {k} is mostly empty: its data cover {covered:.0%} of it")
+            found += [f"axes {k}: {f}" for f in _texts_on_lines(ax, renderer)]
     page = fig.bbox
     boxes = []
     for text in _texts(fig):
@@ -562,11 +641,11 @@ def test_every_figure_follows_the_rules(case: Case, tmp_path: Path) -> None:
     for path, fig in saved:
         name = str(path.resolve().relative_to(tmp_path.resolve()))
         found = problems(fig, case.title, case.marks.get(name, ()))
-        if case.name in RAW_LABELS_ELSEWHERE:
-            raw = [f for f in found if f.startswith("raw equation label")]
-            if raw:
-                warnings.warn(f"{name}: {raw} ({RAW_LABELS_ELSEWHERE[case.name]})", stacklevel=1)
-            found = [f for f in found if f not in raw]
+        for fragment, reason in KNOWN_FAULTS.get(case.name, {}).items():
+            kept = [f for f in found if fragment in f]
+            if kept:
+                warnings.warn(f"{name}: {kept} ({reason})", stacklevel=1)
+            found = [f for f in found if f not in kept]
         if found:
             report[name] = found
     assert not report, report
@@ -619,6 +698,37 @@ def test_the_check_sees_each_fault() -> None:
     ax.set(xlabel="x", ylabel="y", title="ν0 = 0.4 " * 8)
     crowded.canvas.draw()
     assert any("overlap" in p or "leaves" in p for p in problems(crowded, ("ν0 = 0.4",)))
+
+
+def test_the_check_sees_strips_empty_axes_and_text_on_lines() -> None:
+    """Negative controls: a strip, data squashed into a corner, a note on a curve; and the
+    same figures with those faults removed pass."""
+    strip = figures.new_figure(12, 3)
+    ax = strip.subplots()
+    ax.plot([0, 1], [0, 1])
+    ax.set(xlabel="x", ylabel="y", title="ν0 = 0.4")
+    strip.canvas.draw()
+    assert any("is a strip" in p for p in problems(strip, ("ν0 = 0.4",)))
+
+    for far, expected in ((10.0, True), (1.0, False)):
+        corner = figures.new_figure(5, 4)
+        ax = corner.subplots()
+        ax.plot([0, 1], [0, 1])
+        ax.axhline(0.5 * far)  # a mark across the axes is no data
+        ax.set(xlabel="x", ylabel="y", title="ν0 = 0.4", xlim=(0, far), ylim=(0, far))
+        corner.canvas.draw()
+        found = [p for p in problems(corner, ("ν0 = 0.4",)) if "mostly empty" in p]
+        assert bool(found) == expected, found
+
+    for where, expected in (((0.3, 0.3), True), ((0.05, 0.9), False)):
+        noted = figures.new_figure(5, 4)
+        ax = noted.subplots()
+        ax.plot([0, 1], [0, 1], label="curve")
+        ax.text(*where, "a note on the curve", transform=ax.transAxes)
+        ax.set(xlabel="x", ylabel="y", title="ν0 = 0.4")
+        noted.canvas.draw()
+        found = [p for p in problems(noted, ("ν0 = 0.4",)) if "lies on the line" in p]
+        assert bool(found) == expected, found
 
 
 def test_tick_labels_are_plain_decimals_or_each_in_scientific_notation() -> None:
