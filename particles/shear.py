@@ -50,6 +50,8 @@ PROFILE_BINS = 16
 """Layers along y of the mean velocity profile."""
 MODES = 4
 """Fourier modes along x and along y of the density watched for clustering and bands."""
+BLOCK_STRAIN = 0.5
+"""The default strain of one block."""
 LATTICE_SLACK = 1.25
 """The initial disks sit on randomly chosen sites of a triangular lattice with this many
 times as many sites as disks (no overlaps at any ν0 below 0.72)."""
@@ -119,7 +121,7 @@ class UniformShear:
         seed: int = 0,
         stiffness: float = 1e5,
         aspect: float = 1.0,
-        block_strain: float = 0.5,
+        block_strain: float = BLOCK_STRAIN,
         threads: int = 1,
     ) -> None:
         self.e = float(check_range("e", e, 0.0, 1.0, closed_high=True))

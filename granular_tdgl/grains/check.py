@@ -23,6 +23,7 @@ from foundation.memory import check_memory
 from particles import UniformShear, predict
 from particles.base_state import MIN_STATIONARY, Measurement, measure
 from particles.engine import lammps_module
+from particles.shear import BLOCK_STRAIN
 
 from ..lock import output_lock
 from .tables import BlockWriter, comparison, write_base_state, write_closures
@@ -74,14 +75,15 @@ def check(
     integer_at_least("--particles", particles, 16)
     check_memory("--particles", particles, BYTES_PER_PARTICLE * particles)
     real_scalar("--strain", strain, positive=True)
+    least = 2 * MIN_STATIONARY * BLOCK_STRAIN
+    if strain < least:
+        blocks = f"{2 * MIN_STATIONARY} blocks of {BLOCK_STRAIN:g}"
+        msg = f"--strain = {strain:g}: at least {least:g} ({blocks})"
+        raise ValueError(msg)
     lammps_module()  # a missing [particles] extra is refused before OUT is made
     result = CheckResult()
     with output_lock(out):
         shear = UniformShear(e, nu0, particles=particles, seed=seed, stiffness=stiffness)
-        blocks_needed = MIN_STATIONARY * shear.block_strain
-        if strain < 2 * blocks_needed:
-            msg = f"--strain = {strain:g}: at least {2 * blocks_needed:g} (32 blocks of 0.5)"
-            raise ValueError(msg)
         made = provenance(shear)
         writer = BlockWriter(out / "blocks.csv", made)
         result.files.append(writer.path)

@@ -25,7 +25,7 @@ def test_blocking_error_matches_the_exact_error_of_an_ar1_mean(phi: float) -> No
     exact = np.sqrt(1.0 / n) / (1.0 - phi)
     errors = [block_mean(ar1(phi, n, seed)).error for seed in range(8)]
     assert np.mean(errors) == pytest.approx(exact, rel=0.15)
-    assert all(block_mean(ar1(phi, n, 0)).converged for _ in [0])
+    assert block_mean(ar1(phi, n, 0)).converged
 
 
 def test_naive_error_would_be_too_small() -> None:

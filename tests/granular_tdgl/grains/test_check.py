@@ -72,6 +72,7 @@ def test_bad_input_is_one_line_naming_the_option(
     assert cli.main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0], err
+    assert not (tmp_path / "o").exists()  # refused before the output directory is made
 
 
 @pytest.mark.slow
