@@ -251,13 +251,38 @@ class UniformShear:
             uniformity=self._uniformity(lmp),
         )
 
+    def fractional_positions(self) -> np.ndarray:
+        """The disks' positions in the box's fractional coordinates (s_x, s_y) ∈ [0, 1)²,
+        s_y = (y − y_lo)/L_y along the gradient, s_x along the sheared cell (shape (N, 2))."""
+        if self._lmp is None:
+            msg = "the run has not started: call blocks() or run() first"
+            raise RuntimeError(msg)
+        return self._fractional(self._lmp)
+
+    def peculiar_velocities(self) -> np.ndarray:
+        """The disks' velocities relative to the imposed shear, v − γ̇(y − y_lo)e_x, in units
+        of γ̇d (shape (N, 2))."""
+        if self._lmp is None:
+            msg = "the run has not started: call blocks() or run() first"
+            raise RuntimeError(msg)
+        lmp = self._lmp
+        x = np.array(lmp.numpy.extract_atom("x")[: self.particles, :2])
+        v = np.array(lmp.numpy.extract_atom("v")[: self.particles, :2])
+        v[:, 0] -= self.shear_rate * (x[:, 1] - lmp.extract_box()[0][1])
+        return v / self.shear_rate
+
+    def _fractional(self, lmp: object) -> np.ndarray:
+        x = np.array(lmp.numpy.extract_atom("x")[: self.particles, :2])
+        (xlo, ylo, _), (xhi, yhi, _), tilt, _, _, _, _ = lmp.extract_box()
+        sy = (x[:, 1] - ylo) / (yhi - ylo)
+        sx = (x[:, 0] - xlo - tilt * sy) / (xhi - xlo)
+        return np.column_stack((sx % 1.0, sy % 1.0))
+
     def _uniformity(self, lmp: object) -> Uniformity:
         x = np.array(lmp.numpy.extract_atom("x")[: self.particles, :2])
         v = np.array(lmp.numpy.extract_atom("v")[: self.particles, 0])
-        (xlo, ylo, _), (xhi, yhi, _), tilt, _, _, _, _ = lmp.extract_box()
-        ly = yhi - ylo
-        sy = (x[:, 1] - ylo) / ly
-        sx = (x[:, 0] - xlo - tilt * sy) / (xhi - xlo)
+        ylo = lmp.extract_box()[0][1]
+        sx, sy = self._fractional(lmp).T
         m = np.arange(1, MODES + 1)[:, None]
         n = self.particles
         modes = np.array(

@@ -1,0 +1,234 @@
+"""The layering instability in grains against the hydrodynamics: the table and the figure.
+
+    .venv/bin/python examples/particles_layering_report.py RUN [RUN ...]
+        [--table docs/particles_layering_generated.md]
+        [--figure docs/figures/particles_layering.png]
+
+Each RUN is a directory written by ``examples/particles_layering.py`` (one seed of the same
+column). The growth rates of the density's Fourier modes are fitted over the ensemble
+(:func:`granular_tdgl.grains.layering.fit_growth`) and set beside each closure's σ(k) from
+the hydrodynamics' 4×4 block (:func:`~granular_tdgl.grains.layering.hydro_rates`); the late
+state's band (ν_max, ν_min, width, :func:`particles.column.band_shape`) beside the steady band
+of the hydrodynamics (:mod:`hydro`'s 1D DNS run to its end state, same box, same closure).
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from coefficients.closure import Closure
+from granular_tdgl.grains import layering
+from granular_tdgl.grains.column_files import ColumnRecord, read_column
+from granular_tdgl.grains.tables import every_closure
+from hydro.steady import Setting
+from particles.column import BandShape, band_shape
+
+LATE = 0.2
+"""The last fraction of the common strain whose profiles make the late state."""
+BAND_CLOSURES = (Closure("torquato", "garzo-dufty"), Closure("torquato", "paper"))
+"""The closures whose steady band is computed (a g whose range reaches the band's density)."""
+
+
+@dataclass(frozen=True)
+class Ensemble:
+    """The seeds of one column, cut to their common strains."""
+
+    e: float
+    nu0: float
+    height: float
+    width: float
+    particles: int
+    strain: np.ndarray
+    modes: np.ndarray  # (seeds, S, M)
+    profiles: np.ndarray  # (seeds, S, layers)
+    flow: np.ndarray  # (seeds, S, layers)
+    temperature: np.ndarray  # (seeds, S)
+
+
+def ensemble(runs: list[Path]) -> Ensemble:
+    records: list[ColumnRecord] = [read_column(r) for r in runs]
+    n = min(r.strain.size for r in records)
+    made = records[0].made[1]
+    value = {k: float(v) for k, v in re.findall(r"(\w+) = ([0-9.eE+-]+)", made)}
+    box = re.search(r"box ([0-9.]+) x ([0-9.]+) d", made)
+    return Ensemble(
+        e=value["e"],
+        nu0=value["nu0"],
+        height=float(box.group(2)),
+        width=float(box.group(1)),
+        particles=int(value["particles"]),
+        strain=records[0].strain[:n],
+        modes=np.array([r.modes[:n] for r in records]),
+        profiles=np.array([r.profiles[:n] for r in records]),
+        flow=np.array([r.flow[:n] for r in records]),
+        temperature=np.array([r.temperature[:n] for r in records]),
+    )
+
+
+def aligned_late_profile(ens: Ensemble) -> np.ndarray:
+    """The late profiles of every seed, each shifted to put its band's centre mid-box, averaged."""
+    late = ens.strain >= ens.strain[-1] * (1 - LATE)
+    layers = ens.profiles.shape[2]
+    out = []
+    for seed in ens.profiles:
+        for p in seed[late]:
+            centre = band_shape(p, ens.height).centre
+            shift = layers // 2 - int(centre / ens.height * layers)
+            out.append(np.roll(p, shift))
+    return np.mean(out, axis=0)
+
+
+def hydro_band(ens: Ensemble, closure: Closure, mode: int) -> tuple[np.ndarray, np.ndarray, str]:
+    """The 1D DNS end state of mode ``mode`` (y, ν) in the same box, and its status."""
+    setting = Setting(
+        e=ens.e,
+        nu0=ens.nu0,
+        eps=layering.EPS,
+        box=ens.height,
+        mode=mode,
+        points=96,
+        g=closure.g_name,
+        transport=closure.transport,
+        dissipation="literal",
+    )
+    run = setting.dns().run(amplitude=0.01, tau_end=3000.0)
+    return run.y, run.nu, run.message
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("runs", nargs="+", type=Path)
+    parser.add_argument("--table", type=Path, default=Path("docs/particles_layering_generated.md"))
+    parser.add_argument("--figure", type=Path, default=Path("docs/figures/particles_layering.png"))
+    parser.add_argument("--fit-modes", type=int, default=3)
+    a = parser.parse_args()
+    ens = ensemble(a.runs)
+    fits = layering.fit_growth(ens.strain, ens.modes[:, :, : a.fit_modes], ens.height)
+    closures = [c for c in every_closure() if ens.nu0 < c.nu_max]
+    wavelengths = [f.wavelength for f in fits]
+    rates = {c.label: layering.hydro_rates(c, ens.e, ens.nu0, wavelengths) for c in closures}
+    late = aligned_late_profile(ens)
+    grains_band = band_shape(late, ens.height)
+    bands = {}
+    for closure in BAND_CLOSURES:
+        for mode in (1, 2):
+            y, nu, message = hydro_band(ens, closure, mode)
+            bands[(closure.label, mode)] = (
+                y,
+                nu,
+                band_shape(nu, ens.height, smoothing=1),
+                message,
+            )
+    write_table(a.table, ens, fits, rates, grains_band, bands, a.runs)
+    figure(a.figure, ens, fits, closures, late, bands)
+
+
+def write_table(path, ens, fits, rates, grains_band: BandShape, bands, runs) -> None:
+    lines = [
+        "# The layering instability in grains against the hydrodynamics",
+        "",
+        f"Generated by `python examples/particles_layering_report.py {' '.join(map(str, runs))}` "
+        f"on {platform.machine()}, Python {platform.python_version()}.",
+        "",
+        f"Column: e = {ens.e}, ν0 = {ens.nu0}, L_x × L_y = {ens.width:.4g} × {ens.height:.4g} d, "
+        f"N = {ens.particles}, {ens.modes.shape[0]} seeds to strain {ens.strain[-1]:g}; "
+        f"fit window γ ∈ [{fits[0].window[0]:g}, {fits[0].window[1]:g}].",
+        "",
+        "Growth rates σ per unit strain (grains: fit of ⟨|n_m|²⟩ = A e^{2σγ} + B, jackknife "
+        "error over the seeds; hydrodynamics: the 4×4 block at k = 2πm/L_y, 1 − e² literal):",
+        "",
+        "| m | λ/d | grains | " + " | ".join(rates) + " |",
+        "|---|---|---|" + "---|" * len(rates),
+    ]
+    for i, f in enumerate(fits):
+        cells = [f"{r[i]:.3g}" for r in rates.values()]
+        lines.append(
+            f"| {f.mode} | {f.wavelength:.1f} | {f.sigma:.3g} ± {f.error:.2g} | "
+            + " | ".join(cells)
+            + " |"
+        )
+    lines += [
+        "",
+        "Late state (the last 20 % of the strain, each profile centred on its band):",
+        "",
+    ]
+    lines += ["| state | ν_max | ν_min | width/d |", "|---|---|---|---|"]
+    lines.append(
+        f"| grains | {grains_band.nu_max:.3f} | {grains_band.nu_min:.3f} | "
+        f"{grains_band.width:.1f} |"
+    )
+    for (label, mode), (_, _, shape, message) in bands.items():
+        lines.append(
+            f"| hydrodynamics, {label}, m = {mode} | {shape.nu_max:.3f} | {shape.nu_min:.3f} | "
+            f"{shape.width:.1f} ({message[:60]}) |"
+        )
+    path.write_text("\n".join(lines) + "\n")
+
+
+def figure(path, ens, fits, closures, late, bands) -> None:
+    fig, ax = plt.subplots(2, 2, figsize=(11, 8.5), layout="constrained")
+    power = np.mean(np.abs(ens.modes) ** 2, axis=0) * ens.particles
+    for f in fits:
+        (line,) = ax[0, 0].semilogy(ens.strain, power[:, f.mode - 1], label=f"m = {f.mode}")
+        w = (ens.strain >= f.window[0]) & (ens.strain <= f.window[1])
+        x = ens.strain[w]
+        ax[0, 0].semilogy(
+            x,
+            power[w, f.mode - 1][0] * np.exp(2 * f.sigma * (x - x[0])),
+            "--",
+            color=line.get_color(),
+        )
+    ax[0, 0].set(xlabel="strain γ̇t", ylabel="N⟨|n_m|²⟩ (ensemble mean)")
+    ax[0, 0].legend(title="mode (dashed: fitted growth)", fontsize=8)
+    k = np.linspace(2 * np.pi / ens.height * 0.8, 2 * np.pi / 20.0, 60)
+    for c in closures:
+        ax[0, 1].plot(k, [layering.hydro_rate(c, ens.e, ens.nu0, 2 * np.pi / q) for q in k],
+                      label=c.label, lw=1)  # fmt: skip
+    ax[0, 1].errorbar(
+        [2 * np.pi / f.wavelength for f in fits],
+        [f.sigma for f in fits],
+        yerr=[f.error for f in fits],
+        fmt="ko",
+        label="grains",
+    )
+    ax[0, 1].axhline(0.0, color="0.6", lw=0.5)
+    ax[0, 1].set(xlabel="k d", ylabel="σ per unit strain", ylim=(-3e-3, 4e-3))
+    ax[0, 1].legend(fontsize=7)
+    ax[0, 1].ticklabel_format(axis="y", style="sci", scilimits=(-3, -3), useOffset=False)
+    seed0 = ens.profiles[0]
+    image = ax[1, 0].imshow(
+        seed0.T,
+        origin="lower",
+        aspect="auto",
+        extent=(ens.strain[0], ens.strain[-1], 0.0, ens.height),
+        cmap="viridis",
+    )
+    fig.colorbar(image, ax=ax[1, 0], label="area fraction ν")
+    ax[1, 0].set(xlabel="strain γ̇t", ylabel="y/d", title="seed 0: ν(y, γ)")
+    y = (np.arange(late.size) + 0.5) * ens.height / late.size
+    ax[1, 1].plot(y, late, "k", label="grains (late, centred, seed mean)")
+    for (label, mode), (yh, nu, _, _) in bands.items():
+        shift = ens.height / 2 - band_shape(nu, ens.height, smoothing=1).centre
+        ax[1, 1].plot((yh + shift) % ens.height, nu, ".", ms=2, label=f"hydro {label}, m = {mode}")
+    ax[1, 1].set(xlabel="y/d", ylabel="area fraction ν")
+    ax[1, 1].legend(fontsize=7)
+    fig.suptitle(
+        f"Layering in grains: frictionless disks, e = {ens.e}, ν0 = {ens.nu0}, "
+        f"{ens.width:.3g} × {ens.height:.3g} d, N = {ens.particles}, "
+        f"{ens.modes.shape[0]} seeds"
+    )
+    fig.savefig(path, dpi=120)
+
+
+if __name__ == "__main__":
+    main()
