@@ -88,8 +88,15 @@ def aligned_late_profile(ens: Ensemble) -> np.ndarray:
     return np.mean(out, axis=0)
 
 
-def hydro_band(ens: Ensemble, closure: Closure, mode: int) -> tuple[np.ndarray, np.ndarray, str]:
-    """The 1D DNS end state of mode ``mode`` (y, ν) in the same box, and its status."""
+def hydro_band(
+    ens: Ensemble, closure: Closure, mode: int, cache: Path
+) -> tuple[np.ndarray, np.ndarray, str]:
+    """The 1D DNS end state of mode ``mode`` (y, ν) in the same box, and how it ended; kept
+    in ``cache`` (a run takes minutes)."""
+    path = cache / f"hband_{closure.transport}_{closure.g_name}_{mode}.npz"
+    if path.exists():
+        kept = np.load(path)
+        return kept["y"], kept["nu"], str(kept["message"])
     setting = Setting(
         e=ens.e,
         nu0=ens.nu0,
@@ -102,7 +109,16 @@ def hydro_band(ens: Ensemble, closure: Closure, mode: int) -> tuple[np.ndarray, 
         dissipation="literal",
     )
     run = setting.dns().run(amplitude=0.01, tau_end=3000.0)
+    cache.mkdir(parents=True, exist_ok=True)
+    np.savez(path, y=run.y, nu=run.nu, message=run.message)
     return run.y, run.nu, run.message
+
+
+def smoothed(profiles: np.ndarray, layers: int = 6, samples: int = 4) -> np.ndarray:
+    """Profiles averaged over ``layers`` neighbouring layers and ``samples`` samples."""
+    s, n = profiles.shape
+    cut = profiles[: s // samples * samples, : n // layers * layers]
+    return cut.reshape(s // samples, samples, n // layers, layers).mean(axis=(1, 3))
 
 
 def main() -> None:
@@ -111,6 +127,7 @@ def main() -> None:
     parser.add_argument("--table", type=Path, default=Path("docs/particles_layering_generated.md"))
     parser.add_argument("--figure", type=Path, default=Path("docs/figures/particles_layering.png"))
     parser.add_argument("--fit-modes", type=int, default=3)
+    parser.add_argument("--hydro-cache", type=Path, default=Path("hydro-bands"))
     a = parser.parse_args()
     ens = ensemble(a.runs)
     fits = layering.fit_growth(ens.strain, ens.modes[:, :, : a.fit_modes], ens.height)
@@ -122,7 +139,7 @@ def main() -> None:
     bands = {}
     for closure in BAND_CLOSURES:
         for mode in (1, 2):
-            y, nu, message = hydro_band(ens, closure, mode)
+            y, nu, message = hydro_band(ens, closure, mode, a.hydro_cache)
             bands[(closure.label, mode)] = (
                 y,
                 nu,
@@ -144,8 +161,9 @@ def write_table(path, ens, fits, rates, grains_band: BandShape, bands, runs) -> 
         f"N = {ens.particles}, {ens.modes.shape[0]} seeds to strain {ens.strain[-1]:g}; "
         f"fit window γ ∈ [{fits[0].window[0]:g}, {fits[0].window[1]:g}].",
         "",
-        "Growth rates σ per unit strain (grains: fit of ⟨|n_m|²⟩ = A e^{2σγ} + B, jackknife "
-        "error over the seeds; hydrodynamics: the 4×4 block at k = 2πm/L_y, 1 − e² literal):",
+        "Growth rates σ per unit strain (grains: the slope of ln|ρ_m(Δ)| over the lags "
+        f"Δ ∈ [{layering.LAGS[0]:g}, {layering.LAGS[1]:g}], jackknife error over the seeds; "
+        "hydrodynamics: the 4×4 block at k = 2πm/L_y, 1 − e² literal):",
         "",
         "| m | λ/d | grains | " + " | ".join(rates) + " |",
         "|---|---|---|" + "---|" * len(rates),
@@ -176,36 +194,26 @@ def write_table(path, ens, fits, rates, grains_band: BandShape, bands, runs) -> 
 
 
 def figure(path, ens, fits, closures, late, bands) -> None:
-    fig, ax = plt.subplots(2, 2, figsize=(11, 8.5), layout="constrained")
-    power = np.mean(np.abs(ens.modes) ** 2, axis=0) * ens.particles
+    fig, ax = plt.subplots(2, 2, figsize=(12, 10), layout="constrained")
+    inside = (ens.strain >= fits[0].window[0]) & (ens.strain <= fits[0].window[1])
     for f in fits:
-        (line,) = ax[0, 0].semilogy(ens.strain, power[:, f.mode - 1], label=f"m = {f.mode}")
-        w = (ens.strain >= f.window[0]) & (ens.strain <= f.window[1])
-        x = ens.strain[w]
-        ax[0, 0].semilogy(
-            x,
-            power[w, f.mode - 1][0] * np.exp(2 * f.sigma * (x - x[0])),
-            "--",
-            color=line.get_color(),
-        )
-    ax[0, 0].set(xlabel="strain γ̇t", ylabel="N⟨|n_m|²⟩ (ensemble mean)")
-    ax[0, 0].legend(title="mode (dashed: fitted growth)", fontsize=8)
-    k = np.linspace(2 * np.pi / ens.height * 0.8, 2 * np.pi / 20.0, 60)
-    for c in closures:
-        ax[0, 1].plot(k, [layering.hydro_rate(c, ens.e, ens.nu0, 2 * np.pi / q) for q in k],
-                      label=c.label, lw=1)  # fmt: skip
-    ax[0, 1].errorbar(
-        [2 * np.pi / f.wavelength for f in fits],
-        [f.sigma for f in fits],
-        yerr=[f.error for f in fits],
-        fmt="ko",
-        label="grains",
+        delta, rho = layering.correlation(ens.strain[inside], ens.modes[:, inside, f.mode - 1])
+        (line,) = ax[0, 0].semilogy(delta, rho, "o", ms=3, label=f"m = {f.mode}")
+        c = np.exp(np.mean(np.log(rho) - f.sigma * delta))
+        ax[0, 0].semilogy(delta, c * np.exp(f.sigma * delta), "-", color=line.get_color())
+    ax[0, 0].set(
+        xlabel="lag Δ (strain)",
+        ylabel="|ρ_m(Δ)|, the modes' correlation over the seeds",
+        title=f"grains: σ_m from the slope (strain {fits[0].window[0]:g}–{fits[0].window[1]:g})",
     )
-    ax[0, 1].axhline(0.0, color="0.6", lw=0.5)
-    ax[0, 1].set(xlabel="k d", ylabel="σ per unit strain", ylim=(-3e-3, 4e-3))
-    ax[0, 1].legend(fontsize=7)
-    ax[0, 1].ticklabel_format(axis="y", style="sci", scilimits=(-3, -3), useOffset=False)
-    seed0 = ens.profiles[0]
+    ax[0, 0].legend(title="mode (line: fitted slope σ_m)", fontsize=8)
+    k = np.linspace(2 * np.pi / ens.height * 0.8, 2 * np.pi / 20.0, 60)
+    styles = {"henderson": "-", "scaled-particle": "--", "torquato": ":", "luding": "-."}
+    colours = {"paper": "tab:red", "garzo-dufty": "tab:blue"}
+    for c in closures:
+        rates = [1e3 * layering.hydro_rate(c, ens.e, ens.nu0, 2 * np.pi / q) for q in k]
+        ax[0, 1].plot(k, rates, styles[c.g_name], color=colours[c.transport], label=c.label, lw=1)
+    seed0 = smoothed(ens.profiles[0])
     image = ax[1, 0].imshow(
         seed0.T,
         origin="lower",
@@ -213,15 +221,20 @@ def figure(path, ens, fits, closures, late, bands) -> None:
         extent=(ens.strain[0], ens.strain[-1], 0.0, ens.height),
         cmap="viridis",
     )
-    fig.colorbar(image, ax=ax[1, 0], label="area fraction ν")
-    ax[1, 0].set(xlabel="strain γ̇t", ylabel="y/d", title="seed 0: ν(y, γ)")
+    fig.colorbar(image, ax=ax[1, 0], label="area fraction ν (mean over 4 d and strain 20)")
+    ax[1, 0].set(xlabel="strain γ̇t", ylabel="y/d", title="grains, seed 0: ν(y, γ)")
     y = (np.arange(late.size) + 0.5) * ens.height / late.size
     ax[1, 1].plot(y, late, "k", label="grains (late, centred, seed mean)")
     for (label, mode), (yh, nu, _, _) in bands.items():
         shift = ens.height / 2 - band_shape(nu, ens.height, smoothing=1).centre
         ax[1, 1].plot((yh + shift) % ens.height, nu, ".", ms=2, label=f"hydro {label}, m = {mode}")
-    ax[1, 1].set(xlabel="y/d", ylabel="area fraction ν")
-    ax[1, 1].legend(fontsize=7)
+    ax[1, 1].set(
+        xlabel="y/d (each state centred on its band)",
+        ylabel="area fraction ν",
+        title=f"late state: grains at strain {ens.strain[-1]:g} against the steady bands",
+        ylim=(0.2, 1.0),
+    )
+    ax[1, 1].legend(fontsize=7, loc="upper left")
     fig.suptitle(
         f"Layering in grains: frictionless disks, e = {ens.e}, ν0 = {ens.nu0}, "
         f"{ens.width:.3g} × {ens.height:.3g} d, N = {ens.particles}, "

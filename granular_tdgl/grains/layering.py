@@ -1,19 +1,26 @@
 r"""The layering instability in grains against the hydrodynamics' linear theory.
 
-A column's density amplitudes n_m (:mod:`particles.column`) grow from the uniform state's
-fluctuations. In the linear regime, an unstable mode's power in an ensemble over seeds follows
+A column's density amplitudes n_m (:mod:`particles.column`) are, in the linear regime, a
+projection of a linear system driven by the grains' own noise. Its slowest eigenmode (the one
+the hydrodynamics calls the layering mode) has rate σ_m; the correlation of a seed's amplitude
+with itself a strain Δ later,
 
-    ⟨|n_m|²⟩(γ) = A e^{2σ_m γ} + B,
+    ρ_m(Δ) = Σ n_m(γ + Δ) n_m*(γ) / Σ |n_m(γ)|²    (sums over the seeds and the samples),
 
-the amplified initial fluctuation plus what the noise keeps feeding in (B < 0 for a growing
-mode: the forced part −D/(2σ) of dP/dγ = 2σP + D). :func:`fit_growth` fits it over a strain
-window in which every mode is still small (:func:`linear_window`), and gives each σ_m with the
-jackknife error over the seeds. :func:`hydro_rates` gives the hydrodynamics' σ(k) per unit
-strain under a closure: the largest real part of the eigenvalues of the DNS's own 4×4 block at
-k (LAPACK, :func:`hydro.steady.growth_rate`), with the dissipation prefactor 1 − e² read
-literally (the grains' e, not the paper's scaling 1 − e² = ε²). The paper's rates are per unit
-τ = ε²t, and t is measured in 2d/U = ε/γ̇, so a rate per unit strain is σ_τ·ε (and does not
-depend on ε: tested).
+(the origins γ the same for every lag) is then C e^{σ_m Δ} once Δ is long against the fast
+modes' decay (sound and heat), whatever the sign of σ_m and whatever the noise: the noise after
+γ is independent of n_m(γ) (the regression of fluctuations, as for the AR(1) process a sampled
+Ornstein–Uhlenbeck process is).
+:func:`fit_growth` fits ln|ρ_m(Δ)| = ln C + σ_m Δ over a range of lags — the slope, so that the
+share C < 1 of the fast modes drops out — inside a window in which every mode is still small
+(:func:`linear_window`), and gives σ_m with the jackknife error over the seeds. A stable mode
+(σ_m < 0, where ⟨|n_m|²⟩ stays at its noise level) and a growing one are measured alike.
+:func:`hydro_rates` gives the hydrodynamics' σ(k) per unit strain under a closure: the largest
+real part of the eigenvalues of the DNS's own 4×4 block at k (LAPACK,
+:func:`hydro.steady.growth_rate`), with the dissipation prefactor 1 − e² read literally (the
+grains' e, not the paper's scaling 1 − e² = ε²). The paper's rates are per unit τ = ε²t, and
+t is measured in 2d/U = ε/γ̇, so a rate per unit strain is σ_τ·ε (and does not depend on ε:
+tested).
 """
 
 from __future__ import annotations
@@ -22,7 +29,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import curve_fit
 
 from coefficients.closure import Closure
 from hydro.steady import Setting, growth_rate
@@ -32,6 +38,9 @@ EPS = 1e-2
 START = 50.0
 """The strain after which the uniform state's temperature has relaxed (a few hundred
 collisions per disk) and growth is fitted."""
+LAGS = (25.0, 150.0)
+"""The lags Δ (in strain) over which ln|ρ(Δ)| is fitted: past the fast modes' decay (a few
+strain units at e = 0.7, ν0 = 0.6), short against 1/|σ| (hundreds)."""
 LINEAR_LIMIT = 0.04
 """The largest rms |n_m| (over the seeds) of any mode inside the linear window: a density
 contrast of about 8 %."""
@@ -86,19 +95,30 @@ class Growth:
     window: tuple[float, float]
 
 
-def _fit(strain: np.ndarray, power: np.ndarray) -> float:
-    """σ of A e^{2σγ} + B fitted to ``power`` (least squares, relative to its scale)."""
-    scale = float(power.mean())
-    y = power / scale
-    span = float(strain[-1] - strain[0])
-    x = (strain - strain[0]) / span
+def correlation(
+    strain: np.ndarray, n: np.ndarray, lags: tuple[float, float] = LAGS
+) -> tuple[np.ndarray, np.ndarray]:
+    """The lags Δ in ``lags`` (whole samples) and |ρ(Δ)| of one mode (``n``: (seeds, S);
+    module docstring)."""
+    step = float(strain[1] - strain[0])
+    first, last = (max(1, round(lag / step)) for lag in lags)
+    if last >= n.shape[1] or last <= first:
+        msg = (
+            f"lags = {lags}: the window holds {n.shape[1]} samples of strain {step:g}; "
+            "at least two lags below its length are needed"
+        )
+        raise ValueError(msg)
+    shifts = np.arange(first, last + 1)
+    base = n[:, : n.shape[1] - last]  # the same origins γ for every lag: C is one constant
+    power = np.sum(np.abs(base) ** 2)
+    rho = [np.abs(np.sum(n[:, j : j + base.shape[1]] * np.conj(base))) / power for j in shifts]
+    return shifts * step, np.array(rho)
 
-    def model(x: np.ndarray, a: float, s: float, b: float) -> np.ndarray:
-        return a * np.exp(2.0 * s * x) + b
 
-    slope = np.polyfit(x, np.log(np.maximum(y, 1e-12)), 1)[0] / 2.0
-    (_, s, _), _ = curve_fit(model, x, y, p0=(1.0, slope, 0.0), maxfev=20000)
-    return float(s / span)
+def _rate(strain: np.ndarray, n: np.ndarray, lags: tuple[float, float]) -> float:
+    """The slope of ln|ρ(Δ)| over the lags in ``lags``."""
+    delta, rho = correlation(strain, n, lags)
+    return float(np.polyfit(delta, np.log(rho), 1)[0])
 
 
 def fit_growth(
@@ -106,14 +126,16 @@ def fit_growth(
     modes: np.ndarray,
     height: float,
     window: tuple[float, float] | None = None,
+    lags: tuple[float, float] = LAGS,
 ) -> list[Growth]:
     """σ_m of each mode from an ensemble (module docstring).
 
     Args:
-        strain: the sample strains (S,), common to the seeds.
+        strain: the sample strains (S,), equally spaced, common to the seeds.
         modes: n_m of each seed, shape (seeds ≥ 2, S, M).
         height: L_y in d.
-        window: the strain interval to fit; default :func:`linear_window`.
+        window: the strain interval used; default :func:`linear_window`.
+        lags: the range of lags Δ (in strain) whose ln|ρ(Δ)| is fitted.
     """
     modes = np.asarray(modes)
     if modes.ndim != 3 or modes.shape[0] < 2:
@@ -121,14 +143,13 @@ def fit_growth(
         raise ValueError(msg)
     window = window or linear_window(strain, modes)
     inside = (strain >= window[0]) & (strain <= window[1])
-    power = np.abs(modes[:, inside, :]) ** 2
-    x = strain[inside]
-    seeds = power.shape[0]
+    x, n = strain[inside], modes[:, inside, :]
+    seeds = n.shape[0]
     out = []
-    for m in range(power.shape[2]):
-        sigma = _fit(x, power[:, :, m].mean(axis=0))
+    for m in range(n.shape[2]):
+        sigma = _rate(x, n[:, :, m], lags)
         leave_one = np.array(
-            [_fit(x, np.delete(power[:, :, m], i, axis=0).mean(axis=0)) for i in range(seeds)]
+            [_rate(x, np.delete(n[:, :, m], i, axis=0), lags) for i in range(seeds)]
         )
         error = float(np.sqrt((seeds - 1) / seeds * np.sum((leave_one - leave_one.mean()) ** 2)))
         out.append(Growth(m + 1, height / (m + 1), sigma, error, window))

@@ -14,33 +14,41 @@ from granular_tdgl.grains import layering
 from granular_tdgl.grains.column_files import read_column, run_column
 
 
-def ensemble(sigma: np.ndarray, seeds: int, rng: np.random.Generator) -> tuple:
-    """Complex amplitudes obeying dn = σ n dγ + √D dW exactly (the discrete-time
-    Ornstein–Uhlenbeck update), from a stationary-noise start of power 1/N."""
-    strain = np.arange(0.0, 1500.0, 5.0)
-    dt, d_coeff, power0 = 5.0, 2e-6, 1e-3
+def ornstein_uhlenbeck(sigma: np.ndarray, seeds: int, rng, power: float) -> np.ndarray:
+    """Complex amplitudes obeying dn = σ n dγ + √D dW exactly at the samples (the AR(1)
+    update of a sampled Ornstein–Uhlenbeck process), started at power ``power``, D set so
+    that a stable mode's stationary power is ``power``."""
+    dt, samples = 5.0, 300
+    d_coeff = 2.0 * np.abs(sigma) * power
     growth = np.exp(sigma * dt)
-    step_var = d_coeff * (growth**2 - 1.0) / (2.0 * sigma)
-    n = np.empty((seeds, strain.size, sigma.size), dtype=complex)
-    n[:, 0] = np.sqrt(power0 / 2) * (
-        rng.normal(size=(seeds, sigma.size)) + 1j * rng.normal(size=(seeds, sigma.size))
-    )
-    for i in range(1, strain.size):
-        kick = rng.normal(size=(seeds, sigma.size)) + 1j * rng.normal(size=(seeds, sigma.size))
-        n[:, i] = growth * n[:, i - 1] + np.sqrt(step_var / 2) * kick
-    return strain, n
+    step_var = d_coeff * np.abs(growth**2 - 1.0) / (2.0 * np.abs(sigma))
+    n = np.empty((seeds, samples, sigma.size), dtype=complex)
+
+    def normal() -> np.ndarray:
+        return rng.normal(size=(seeds, sigma.size)) + 1j * rng.normal(size=(seeds, sigma.size))
+
+    n[:, 0] = np.sqrt(power / 2) * normal()
+    for i in range(1, samples):
+        n[:, i] = growth * n[:, i - 1] + np.sqrt(step_var / 2) * normal()
+    return n
 
 
-def test_the_fit_recovers_known_growth_rates_within_its_error() -> None:
-    """An ensemble of 64 linear stochastic modes with σ = 2e-3 and 1e-3 per strain: the fitted
-    σ is within three jackknife errors of the true one, and that error is small."""
+@pytest.mark.parametrize("seeds", [8, 64])
+def test_the_fit_recovers_known_rates_of_stable_and_growing_modes(seeds: int) -> None:
+    """Three modes, σ = +2e-3, +5e-4 and −2e-3 per strain, each the sum of that slow mode and
+    a fast one (σ = −0.5) of equal noise power, as the density is a projection of sound and
+    heat modes as well: the fitted σ lies within three jackknife errors of the true one."""
     rng = np.random.default_rng(7)
-    sigma = np.array([2e-3, 1e-3])
-    strain, n = ensemble(sigma, 64, rng)
-    fits = layering.fit_growth(strain, n, height=80.0, window=(50.0, 1000.0))
+    sigma = np.array([2e-3, 5e-4, -2e-3])
+    strain = np.arange(300) * 5.0
+    n = ornstein_uhlenbeck(sigma, seeds, rng, 1e-3) + ornstein_uhlenbeck(
+        np.full(3, -0.5), seeds, rng, 1e-3
+    )
+    fits = layering.fit_growth(strain, n, height=80.0, window=(0.0, 1000.0))
     for fit, true in zip(fits, sigma, strict=True):
-        assert abs(fit.sigma - true) < 3 * fit.error
-        assert fit.error < 0.2 * true
+        assert abs(fit.sigma - true) < 3 * fit.error, (fit, true)
+    if seeds == 64:
+        assert max(f.error for f in fits) < 5e-4
 
 
 def test_the_linear_window_ends_where_a_mode_grows_large() -> None:
