@@ -109,10 +109,12 @@ class ShearedGrid:
         """Relabel (n_x, n_y) → (n_x, n_y − j n_x) as the strain drops by j = ``lengths`` box
         lengths, S → S − j L_x/L_y (exact at any S: k_y(t) = k_y' − S k_x is unchanged); last
         two axes the grid's. Modes that would wrap around are zero (they lie outside the
-        de-aliased band)."""
+        de-aliased band); the k_x = 0 row is not sheared and is kept whole, its Nyquist
+        column included (zeroing it would move an x-independent layer off its steady state
+        at every remap)."""
         nx, ny = self.points
         new = self.index_y + lengths * self.index_x  # the old n_y now at index n_y
-        inside = np.abs(new) < ny // 2
+        inside = (np.abs(new) < ny // 2) | (self.index_x == 0)
         source = np.mod(new, ny)
         rows = np.broadcast_to(np.arange(nx // 2 + 1)[:, None], source.shape)
         out = spectrum[..., rows, source]

@@ -133,6 +133,19 @@ def test_mass_and_momentum_are_conserved_and_the_remap_is_the_same_box():
         assert np.abs(lab[name] - remapped[name]).max() <= 1e-14 * (1.0 + box.theta0)
 
 
+@pytest.mark.parametrize("lengths", [1, 7, -50])
+def test_a_remap_keeps_the_whole_kx0_row_nyquist_included(lengths):
+    box = ShearingBoxDNS(FLOW, (2 * L, L), (8, 16))
+    rng = np.random.default_rng(3)
+    field = rng.normal(size=(4, 8, 16))
+    field[:, 1:] = 0.0  # x-independent: only the k_x = 0 row
+    field[:] = field[:, :1]
+    spectra = box.grid_.forward(field)
+    assert np.abs(spectra[:, 0, 8]).min() > 0  # the Nyquist column carries something
+    remapped = box.grid_.remap(spectra, lengths)
+    assert np.array_equal(remapped[:, 0], spectra[:, 0])
+
+
 def test_right_hand_side_converges_spectrally():
     def rhs_at(n: int) -> np.ndarray:
         box = ShearingBoxDNS(FLOW, (L, L), (n, n), dealias=None)
