@@ -162,13 +162,16 @@ class BoxDiscretisation:
         return dict(zip(FIELDS, (nu - self.nu0, u, w, theta - self.theta0), strict=True))
 
     # --- right-hand side -----------------------------------------------------------------------
-    def rhs(self, spectra: np.ndarray, strain: float) -> np.ndarray:
+    def rhs(
+        self, spectra: np.ndarray, strain: float, mask_strain: float | None = None
+    ) -> np.ndarray:
         """d(spectra)/dτ at strain S (τ = ε²t), de-aliased: the fluxes of
         :meth:`BoxFlux.fluxes` from the fields and their gradients (one forward transform
-        per field differentiated, however often), their divergence in Fourier space."""
+        per field differentiated, however often), their divergence in Fourier space; the
+        modes kept are those of the 2/3 rule at ``mask_strain`` (default: S itself)."""
         g = self.grid_
         sx, sy = g.derivative_symbols(strain)
-        mask = g.mask(strain)
+        mask = g.mask(strain if mask_strain is None else mask_strain)
         c = list(g.inverse(spectra) + self.base[:, None, None])
         transforms: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 

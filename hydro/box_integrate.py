@@ -13,8 +13,14 @@ of orders (p, p − 1), :func:`foundation.stepper.step_factor` with its constant
 :data:`SCHEME` (ROS34PW2, order 3) is the default, chosen by the measurements in
 docs/hydro.md; ROS2 (order 2) is the alternative.
 
-After every accepted step the strain is brought back to |S| ≤ L_x/(2L_y) by a remap by the
-nearest whole number of box lengths (exact); steps end on the requested output times.
+The modes kept (the 2/3 rule on the physical wavevector, which the shear moves) are those of
+the step's start for all of its stages, and the modes that have left the band by its end are
+zeroed after it: so each step integrates one smooth system, and a mode leaving the band is
+not a discontinuity within a step (which the error estimate would resolve by rejecting steps
+at every crossing: 306 of 1243 trial steps in the 32 × 64 transient to τ = 2, 4 with the
+start's modes). After every accepted step the strain is brought back to |S| ≤ L_x/(2L_y)
+by a remap by the nearest whole number of box lengths (exact); steps end on the requested
+output times.
 :class:`BoxStepper` is the box's :class:`foundation.stepper.Stepper`; each method of
 :data:`hydro.rosenbrock.TABLEAUS` is registered in :data:`foundation.stepper.STEPPERS`.
 """
@@ -211,7 +217,7 @@ class BoxStepper(Stepper):
             def rhs(
                 t: float, state: np.ndarray, s0: float = strain, t0: float = tau
             ) -> np.ndarray:
-                return box.rhs(state, s0 + (t - t0) / box.eps)
+                return box.rhs(state, s0 + (t - t0) / box.eps, mask_strain=s0)
 
             with np.errstate(all="ignore"):  # a non-finite stage is a rejected step (below)
                 new, error = step(

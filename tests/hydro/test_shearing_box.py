@@ -216,9 +216,9 @@ def test_a_non_finite_stage_is_a_rejected_step_not_an_error(monkeypatch):
     clean = run(box, initial, 0.02, [0.02], rtol=1e-6)
     calls, rhs = [0], box.rhs
 
-    def poisoned(spectra: np.ndarray, strain: float) -> np.ndarray:
+    def poisoned(spectra: np.ndarray, strain: float, **kwargs: float) -> np.ndarray:
         calls[0] += 1
-        return rhs(spectra, strain) * (np.nan if calls[0] == 4 else 1.0)  # a stage of step 1
+        return rhs(spectra, strain, **kwargs) * (np.nan if calls[0] == 4 else 1.0)  # step 1
 
     monkeypatch.setattr(box, "rhs", poisoned)
     res = run(box, initial, 0.02, [0.02], rtol=1e-6)
