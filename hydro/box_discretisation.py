@@ -202,6 +202,12 @@ class BoxDiscretisation:
         b0, b1, b2 = self._block_polynomial
         return b0 + strain * (b1 + strain * b2)
 
+    def block_rate(self, strain: float) -> np.ndarray:
+        """dB_k/dτ at strain S (dS/dτ = 1/ε): the explicit time dependence of the linear
+        part, ∂F/∂τ = (dB_k/dτ) ĉ_k at the uniform state (zero on the k_x = 0 row)."""
+        _, b1, b2 = self._block_polynomial
+        return (b1 + 2.0 * strain * b2) / self.eps
+
     @cached_property
     def _block_polynomial(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         low, middle, high = (self.jet_blocks(s) for s in (-1.0, 0.0, 1.0))

@@ -11,7 +11,11 @@ state (fields weighted by their natural scales) plus ``atol`` per mode
 (:attr:`BoxStepper.error_norm`); the step is controlled by the project's one rule for a pair
 of orders (p, p − 1), :func:`foundation.stepper.step_factor` with its constants.
 :data:`SCHEME` (ROS34PW2, order 3) is the default, chosen by the measurements in
-docs/hydro.md; ROS2 (order 2) is the alternative.
+docs/hydro.md; ROS2 (order 2) and ROS34PRw (order 3, built for the Prothero–Robinson test) are
+the alternatives. ROS34PRw is a Rosenbrock method, not a W-method: its order needs W = ∂F/∂y
+and ∂F/∂τ, which the box supplies for the linear part at the uniform state
+(:meth:`~hydro.box_discretisation.BoxDiscretisation.block_rate`; exact on the k_x = 0 row and
+near the uniform state, not for the k_x ≠ 0 rows about a layer).
 
 The modes kept (the 2/3 rule on the physical wavevector, which the shear moves) are those of
 the step's start for all of its stages, and the modes that have left the band by its end are
@@ -173,6 +177,18 @@ class BoxStepper(Stepper):
         """(τ, spectra, S, next trial step h): what a resumed stepper starts from."""
         return self.tau, self.spectra, self.strain, self.h
 
+    def relative_rate(self) -> float:
+        """‖d(c − c0)/dτ‖/‖c − c0‖ of the current state in the sheared frame (the spectra's own
+        rate of change; fields weighted by their natural scales; 0 at the uniform state): what
+        a steady-state criterion compares with a rate."""
+        if self._f0 is None:
+            self._f0 = self.box.rhs(self.spectra, self.strain)
+            self.statistics.rhs += 1
+        weights = 1.0 / self.box.scales[:, None, None]
+        size = np.sqrt(np.sum(np.abs(self.spectra * weights) ** 2))
+        rate = np.sqrt(np.sum(np.abs(self._f0 * weights) ** 2))
+        return float(rate / size) if size > 0 else 0.0
+
     def primitive(self) -> dict[str, np.ndarray]:
         """The primitive deviations of the current state on the laboratory grid."""
         return self.box.primitive(self.spectra, self.strain)
@@ -225,6 +241,9 @@ class BoxStepper(Stepper):
                     lambda v, m=inverse, c=column: c.solve(v, _apply(m, v)),
                     lambda v, m=w, c=column: c.multiply(v, _apply(m, v)),
                     first=self._f0,
+                    time_derivative=None if tableau.w_method else _apply(
+                        box.block_rate(strain), y
+                    ),
                 )  # fmt: skip
             stats.rhs += tableau.stages - 1
             new = new * grid.mask(end_strain)
