@@ -306,7 +306,7 @@ class BoxJob(Job):
             result.stop += f"{before:.6g})"
             return why
         _write_frame(problem, storage, stepper)
-        reason = _stop_reason(problem, storage, stepper.tau, result)
+        reason = _stop_reason(problem, storage, stepper, result)
         if reason:
             result.status, result.stop = "stopped", reason
             return reason.split(":")[0]
@@ -351,9 +351,12 @@ def _relative(problem: BoxProblem, fields: np.ndarray) -> dict[str, float]:
     }
 
 
-def _stop_reason(problem: BoxProblem, storage: RunFile, tau: float, result: BoxResult) -> str:
-    """Why the run stops at this frame (``stop.validity``, ``stop.max_amplitude``), or ""."""
-    stop = problem.scene.stop
+def _stop_reason(
+    problem: BoxProblem, storage: RunFile, stepper: BoxStepper, result: BoxResult
+) -> str:
+    """Why the run stops at this frame (``stop.validity``, ``stop.max_amplitude``,
+    ``stop.steady``), or ""."""
+    stop, tau = problem.scene.stop, stepper.tau
     relative = _relative(problem, storage.row("fields"))
     amplitude = float(np.abs(storage.row("data")).max())
     worst = max(relative, key=relative.get)
@@ -369,9 +372,24 @@ def _stop_reason(problem: BoxProblem, storage: RunFile, tau: float, result: BoxR
             f"stopped at τ = {tau:.6g}: max|Ā| = {amplitude:.4g} reached stop.max_amplitude = "
             f"{stop.max_amplitude:g}"
         )
+    if not reason and stop.steady > 0:
+        rate, sigma = stepper.relative_rate(), abs(carrier_growth_rate(problem.box, problem.q))
+        if rate < stop.steady * sigma:
+            reason = (
+                f"stopped at τ = {tau:.6g}: a steady state (stop.steady): the relative rate of "
+                f"change in the sheared frame, {rate:.3g} per unit τ, is below stop.steady·|σ_c| "
+                f"= {stop.steady:g} × {sigma:.4g}"
+            )
     if reason:
         result.breakdown = {"tau": tau, "max_amplitude": amplitude, **relative}
     return reason
+
+
+def carrier_growth_rate(box: ShearingBoxDNS, q: float) -> float:
+    """σ_c per unit τ: the largest real part of the k_x = 0 block 𝓛0(0, εq) of the box (its
+    own linearisation at the carrier's k_y)."""
+    mode = round(box.grid_.lengths[1] * box.eps * q / (2.0 * math.pi))
+    return float(np.linalg.eigvals(box.blocks(0.0)[0, mode]).real.max())
 
 
 def _plots(problem: BoxProblem, path: Path) -> list[Path]:

@@ -79,6 +79,7 @@ _NON_NEGATIVE = {
     "initial.seed",
     "stop.validity",
     "stop.max_amplitude",
+    "stop.steady",
     "time.start",
 }
 

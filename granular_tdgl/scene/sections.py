@@ -165,10 +165,15 @@ class Stop:
             perturbation reconstructed from Ā (eq:neutral, eq:A_bar); 0 switches the check
             off. Needs the granular model (or a carrier).
         max_amplitude: stop at max|Ā| ≥ this instead (any model; 0: off).
+        steady: stop on a steady state (shearing-box scenes; 0: off): where the relative rate
+            of change of the state in the sheared frame, ‖∂_τ(c − c0)‖/‖c − c0‖ (fields
+            weighted by their natural scales), falls below this fraction of |σ_c|, the growth
+            rate of the carrier (the criterion of :func:`hydro.integrate.run`).
     """
 
     validity: float = 0.1
     max_amplitude: float = 0.0
+    steady: float = 0.0
 
 
 @dataclass(frozen=True)

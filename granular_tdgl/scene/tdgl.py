@@ -84,7 +84,11 @@ class TDGLScene(Scene):
     output: TDGLOutput = field(default_factory=TDGLOutput)
 
     def check(self) -> None:
-        """A layer (a 1D hydrodynamic state) is no initial amplitude of a TDGL."""
+        """A layer (a 1D hydrodynamic state) is no initial amplitude of a TDGL; the steady
+        stop is the shearing box's."""
         if self.initial.kind == "layer":
             msg = "initial.kind = 'layer' (a 1D hydrodynamic state) needs a shearing-box scene"
+            raise SceneError(msg)
+        if self.stop.steady:
+            msg = f"stop.steady = {self.stop.steady!r} applies to equation.kind = 'shearing-box'"
             raise SceneError(msg)

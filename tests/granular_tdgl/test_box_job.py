@@ -255,6 +255,8 @@ def test_box_keys_and_the_layer_need_a_box_scene():
         scene_from_dict({"box": {"scheme": "ROS2"}})
     with pytest.raises(SceneError, match="needs a shearing-box scene"):
         scene_from_dict({"initial": {"kind": "layer", "path": "x.npy"}})
+    with pytest.raises(SceneError, match=r"stop\.steady = 0\.001 applies to equation\.kind"):
+        scene_from_dict({"stop": {"steady": 1e-3}})
 
 
 @pytest.mark.parametrize("name", ["shearing_box", "shearing_box_growth"])
@@ -265,3 +267,31 @@ def test_example_scenes_in_quick_mode_keep_the_box_and_its_remaps(tmp_path, name
     assert fast.time.end == pytest.approx(2 * scene.time.interval)
     result = run.run(fast, out=tmp_path, progress=False, plots=False)
     assert result.status == "complete" and RunFile(result.path).frames == 3
+
+
+def test_a_steady_band_stops_the_run_on_stop_steady_and_the_steps_grow(tmp_path):
+    """The steady band of the 1D DNS (run to a relative rate of 10⁻⁴|σ|), x-independent in a
+    box of one wavelength across at 16 points: the box stops at its first frame on
+    stop.steady, in a few steps growing geometrically, the band unchanged; from noise it
+    does not stop."""
+    flow = GranularShear(0.99, 0.4, 0.01)
+    layer = LayeringDNS(flow, 1, 16)
+    band = layer.run(amplitude=0.01, tau_end=2e5, nu_max=None, steady_tol=1e-4)
+    assert band.status == "steady" and band.nu.max() > 0.8  # the dense band
+    np.save(tmp_path / "band.npy", np.stack([band.nu, band.u, band.w, band.theta]))
+    scene = small(**{
+        "domain.length": [2.0, 1.0], "domain.points": [2, 16], "initial.kind": "layer",
+        "initial.path": str(tmp_path / "band.npy"), "initial.amplitude": 0.0,
+        "time.end": 4000.0, "time.interval": 2000.0, "stop.validity": 0.0,
+        "stop.steady": 1e-3,
+    })  # fmt: skip
+    result = run.run(scene, out=tmp_path / "out", progress=False, plots=False)
+    assert result.status == "stopped" and "a steady state (stop.steady)" in result.stop
+    assert result.stop.startswith("stopped at τ = 2000:")
+    assert "status: stopped at τ = 2000: a steady state" in run.summary(result)
+    assert result.steps <= 14 and result.rejected == 0  # from h = 10⁻⁴: ×4 per step
+    fields = frames(result.path)["fields"][-1]
+    assert np.abs(fields[0] + 0.4 - band.nu[None, :]).max() < 1e-3 * (band.nu.max() - 0.4)
+    moving = run.run(small(**{"stop.steady": 1e-3}), out=tmp_path / "noise", progress=False,
+                     plots=False)  # fmt: skip
+    assert moving.status == "complete"
