@@ -163,15 +163,15 @@ class BoxDiscretisation:
 
     # --- right-hand side -----------------------------------------------------------------------
     def rhs(
-        self, spectra: np.ndarray, strain: float, mask_strain: float | None = None
+        self, spectra: np.ndarray, strain: float, mask: np.ndarray | None = None
     ) -> np.ndarray:
         """d(spectra)/dτ at strain S (τ = ε²t), de-aliased: the fluxes of
         :meth:`BoxFlux.fluxes` from the fields and their gradients (one forward transform
         per field differentiated, however often), their divergence in Fourier space; the
-        modes kept are those of the 2/3 rule at ``mask_strain`` (default: S itself)."""
+        modes kept are ``mask`` (default: those of the 2/3 rule at S itself)."""
         g = self.grid_
         sx, sy = g.derivative_symbols(strain)
-        mask = g.mask(strain if mask_strain is None else mask_strain)
+        mask = g.mask(strain) if mask is None else mask
         c = list(g.inverse(spectra) + self.base[:, None, None])
         transforms: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 

@@ -17,12 +17,23 @@ and ∂F/∂τ, which the box supplies for the linear part at the uniform state
 (:meth:`~hydro.box_discretisation.BoxDiscretisation.block_rate`; exact on the k_x = 0 row and
 near the uniform state, not for the k_x ≠ 0 rows about a layer).
 
-The modes kept (the 2/3 rule on the physical wavevector, which the shear moves) are those of
-the step's start for all of its stages, and the modes that have left the band by its end are
-zeroed after it: so each step integrates one smooth system, and a mode leaving the band is
-not a discontinuity within a step (which the error estimate would resolve by rejecting steps
-at every crossing: 306 of 1243 trial steps in the 32 × 64 transient to τ = 2, 4 with the
-start's modes). After every accepted step the strain is brought back to |S| ≤ L_x/(2L_y)
+Which modes a step integrates (docs/hydro.md, "Benchmark"):
+
+* those in the band (the 2/3 rule on the physical wavevector, which the shear moves) at its
+  start and at its end, hence throughout, for all of its stages; the modes that leave the band
+  within the step are held and zeroed after it. So each step integrates one smooth system, and
+  a mode leaving the band is not a discontinuity within a step (which the error estimate
+  resolved by rejecting steps at every crossing: 306 of 1243 trial steps in the 32 × 64
+  transient to τ = 2; 5 of 770 now);
+* of those, the modes whose block changes by at most :data:`SWEEP` over the step,
+  h·max|B_k(S_end) − B_k(S_start)| ≤ 1. A mode sheared further within one step is held for
+  that step, and the change it did not make, h·F_k, is added to the error estimate: W (the
+  block at the middle of the step) is no Jacobian for such a mode, the W-method's explicit
+  part h(B_k(S_i) − W) is not small, and the step amplified even round-off (×10¹⁹ at 128²,
+  τ = 8, h = 0.1: 600 trial steps, 80 % rejected, for τ ∈ [8, 30]; 50 now). Where such a mode
+  carries something the error estimate shrinks the step until it is integrated again.
+
+After every accepted step the strain is brought back to |S| ≤ L_x/(2L_y)
 by a remap by the nearest whole number of box lengths (exact); steps end on the requested
 output times.
 :class:`BoxStepper` is the box's :class:`foundation.stepper.Stepper`; each method of
@@ -47,6 +58,9 @@ from .rosenbrock import TABLEAUS, step
 
 SCHEME = "ROS34PW2"
 """The default Rosenbrock–W scheme (:data:`hydro.rosenbrock.TABLEAUS`)."""
+SWEEP = 1.0
+"""A mode whose block changes by more than this over a step, h·max|B_k(S_end) − B_k(S_start)|,
+is frozen in that step (module docstring)."""
 STEP_FLOOR = 1e-12
 """A step below this fraction of max(1, |target|) ends the advance as failed (the step
 collapsed)."""
@@ -230,17 +244,22 @@ class BoxStepper(Stepper):
             stats.blocks += 1
             stats.dense += isinstance(column, _MeanColumn)
 
+            band = grid.mask(strain) & grid.mask(end_strain)  # in the band all the step
+            sweep = h * np.abs(box.blocks(end_strain) - box.blocks(strain)).max(axis=(-2, -1))
+            keep = band & (sweep <= SWEEP)
+            frozen = band & ~keep
+
             def rhs(
-                t: float, state: np.ndarray, s0: float = strain, t0: float = tau
+                t: float, state: np.ndarray, s0: float = strain, t0: float = tau, m=keep
             ) -> np.ndarray:
-                return box.rhs(state, s0 + (t - t0) / box.eps, mask_strain=s0)
+                return box.rhs(state, s0 + (t - t0) / box.eps, mask=m)
 
             with np.errstate(all="ignore"):  # a non-finite stage is a rejected step (below)
                 new, error = step(
                     tableau, rhs, tau, y, h,
                     lambda v, m=inverse, c=column: c.solve(v, _apply(m, v)),
                     lambda v, m=w, c=column: c.multiply(v, _apply(m, v)),
-                    first=self._f0,
+                    first=self._f0 * keep,
                     time_derivative=None if tableau.w_method else _apply(
                         box.block_rate(strain), y
                     ),
@@ -248,6 +267,7 @@ class BoxStepper(Stepper):
             stats.rhs += tableau.stages - 1
             new = new * grid.mask(end_strain)
             error = column.solve(error, _apply(inverse, error))  # stiff parts filtered out
+            error = error + h * self._f0 * frozen  # the change the frozen modes did not make
             size = np.sqrt(np.sum(np.abs(y * weights) ** 2))
             norm = np.sqrt(np.sum(np.abs(error * weights) ** 2)) / (
                 self.rtol * size + self.atol * count
