@@ -1,23 +1,27 @@
-"""The shearing-box DNS: cost per unit τ against the grid, a step against its FFTs, tolerance.
+"""The shearing-box DNS: cost of a step, steps to the steady bands, x-independent data, tolerance.
 
     .venv/bin/python -m benchmarks.shearing_box [--quick] [--budget SECONDS] [--out DIR]
 
 At e = 0.99, ν0 = 0.4, ε = 0.01 in a box of 8λ × 4λ (λ the closed-form critical wavelength),
-from the initial state of examples/shearing_box_2d.py (an envelope Ā of rms 10⁻² with
-ξ-structure, on the layering carrier), ROS34PW2:
+ROS34PW2 at rtol 10⁻⁵, one BLAS thread:
 
-1. per grid N_x × N_y (32², 64², 128²): the wall time of one right-hand side, of one step,
-   and of the 2D real transforms the step makes (counted, and timed one by one on the same
-   arrays: ``numpy.fft.rfftn``/``irfftn`` of one field), so the step's cost against its
-   FFTs; steps and wall time per unit τ on the transient τ ∈ [0, 0.04] at rtol 10⁻⁵;
-2. how far 64² and 128² get towards τ = 10⁵ in ``--budget`` seconds (default 600: ten
-   minutes) from τ = 0 at rtol 10⁻⁵, and how long the transient τ ≤ 2 took;
-3. tolerance: the envelope's rms and ξ-coherence at τ = 0.16 (the shear's transient: k_x ≠ 0
-   modes in the opposite window of the band) at rtol 10⁻⁴, 10⁻⁵, 10⁻⁶ on 32 × 64, against
-   rtol 10⁻⁷.
+1. per grid N_x × N_y (32², 64², 128²), from the initial state of examples/shearing_box_2d.py:
+   the wall time of one right-hand side, of one step, and of the 2D real transforms the step
+   makes (counted, and timed one by one on the same arrays), so the step's cost against its
+   FFTs; steps and wall time per unit τ on the transient τ ∈ [0, 0.04];
+2. whole runs from the scenes' noise (examples/shearing_box.toml and
+   examples/shearing_box_growth.toml start from the same: rms Ā = 10⁻², seed 1) to
+   τ = 1.2·10⁵ on 32 × 64 (the growth example), 64² and 128² (each within ``--budget``
+   seconds, default 900): steps, rejected steps and wall time to τ = 2, 200, saturation (the
+   x-mean ν_max within 1 % of its final deviation) and the end, the steps per unit τ before
+   and after saturation, the end state (rms|Ā|, ν range) and the last steps;
+3. x-independent data: the box at N_x = 2 against the 1D DNS (:class:`hydro.LayeringDNS`,
+   Radau) at the same N_y, rtol and start (four wavelengths, N_y = 64, the slow manifold of
+   Ā = 0.01) to τ = 1.2·10⁵;
+4. tolerance: the envelope at τ = 0.16 at rtol 10⁻⁴ … 10⁻⁶ on 32 × 64 against rtol 10⁻⁷.
 
-Writes ``shearing_box_generated.md`` into docs/ (``--quick``: 32² only, a 20 s budget, into
-./benchmark-out). BLAS threads are pinned to 1.
+Writes ``shearing_box_generated.md`` into docs/ (``--quick``: 32² and 16 × 32 only, short
+spans, into ./benchmark-out). BLAS threads are pinned to 1.
 """
 
 from __future__ import annotations
@@ -35,10 +39,11 @@ from unittest.mock import patch  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from benchmarks.report import machine, output_dir  # noqa: E402
+from benchmarks.report import ROOT, machine, output_dir  # noqa: E402
 from coefficients import GranularShear  # noqa: E402
 from hydro import LayeringDNS, ShearingBoxDNS  # noqa: E402
 from hydro.box_amplitude import envelope, fields_from_amplitude  # noqa: E402
+from hydro.box_integrate import BoxStepper  # noqa: E402
 
 E, NU0, EPS = 0.99, 0.4, 0.01
 FLOW = GranularShear(E, NU0, EPS)
@@ -113,25 +118,84 @@ def per_grid(nx: int, ny: int) -> dict:
     }
 
 
-def budget_run(nx: int, ny: int, budget: float) -> dict:
-    """How far the box gets from τ = 0 in ``budget`` seconds (towards τ = 10⁵), and when it
-    passed the transient τ = 2."""
-    box, initial = make_box(nx, ny)
+def _scene_box(nx: int, ny: int):
+    """The box and initial fields of the example scenes' noise on N_x × N_y."""
+    import dataclasses
+
+    from granular_tdgl.box_job import build
+    from granular_tdgl.scene import load_scene
+
+    scene = load_scene(ROOT / "examples" / "shearing_box_growth.toml")
+    scene = dataclasses.replace(scene, domain=dataclasses.replace(scene.domain, points=(nx, ny)))
+    problem = build(scene)
+    return problem.box, problem.initial, problem.q
+
+
+def whole_run(nx: int, ny: int, tau_end: float, budget: float) -> dict:
+    """From the scenes' noise to ``tau_end`` (within ``budget`` seconds): steps and wall time
+    at τ = 2, 200, saturation and the end; steps per unit τ before and after saturation."""
+    box, initial, q = _scene_box(nx, ny)
+    stepper = BoxStepper(box, box.conservative(initial), h=1e-4, rtol=1e-5, atol=1e-12)
     started = time.perf_counter()
-    reached, transient = [0.0], [np.inf]
+    trace: list[tuple[float, int, int, float, float]] = []  # τ, steps, rejected, wall, ν_max
 
     def progress(tau: float) -> None:
-        reached[0] = tau
-        if tau >= 2.0 and transient[0] == np.inf:
-            transient[0] = time.perf_counter() - started
+        nu = box.mean_state(stepper.spectra)[: box.grid_.points[1]]
+        st = stepper.statistics
+        trace.append((tau, st.steps, st.rejected, time.perf_counter() - started, nu.max()))
         if time.perf_counter() - started > budget:
-            raise KeyboardInterrupt  # the run returns what it has, status "interrupted"
+            raise KeyboardInterrupt
 
-    res = box.run(initial, 1e5, [1e5], rtol=1e-5, progress=progress)
-    wall = time.perf_counter() - started
-    ended = f"the {budget:g} s budget" if res.status == "interrupted" else res.message
-    return {"grid": f"{nx} × {ny}", "tau": reached[0], "wall": wall, "steps": res.stats["steps"],
-            "transient": transient[0], "ended": ended}  # fmt: skip
+    ended = f"reached τ = {tau_end:g}"
+    try:
+        outcome = stepper.advance(tau_end, progress)
+        if not outcome.reached:
+            ended = outcome.message
+    except KeyboardInterrupt:
+        ended = f"the {budget:g} s budget"
+    t, steps, rejected, wall, nu_max = (np.array(c) for c in zip(*trace, strict=True))
+    deviation = nu_max - NU0
+    saturated = int(np.argmax(deviation >= 0.99 * deviation[-1])) if deviation[-1] > 0.1 else -1
+
+    def at(tau: float) -> int:
+        return min(int(np.searchsorted(t, tau)), t.size - 1)
+
+    rows = {"2": at(2.0), "200": at(200.0), "saturation": saturated, "end": t.size - 1}
+    out = {"grid": f"{nx} × {ny}", "ended": ended, "tau": t[-1], "steps": int(steps[-1]),
+           "rejected": int(rejected[-1]), "wall": wall[-1], "nu": (nu_max[-1],)}  # fmt: skip
+    out["marks"] = {k: (t[i], int(steps[i]), wall[i]) for k, i in rows.items() if i >= 0}
+    if saturated > 0 and t[-1] > t[saturated]:
+        i2 = at(2.0)
+        out["before"] = (steps[saturated] - steps[i2]) / (t[saturated] - t[i2])
+        out["after"] = (steps[-1] - steps[saturated]) / (t[-1] - t[saturated])
+        out["last_h"] = float(np.diff(t[-4:]).mean()) if t.size > 4 else float("nan")
+    fields = stepper.primitive()
+    a = envelope(box, fields, q) if abs(stepper.strain) < 1e-9 else None
+    out["rms"] = float(np.sqrt(np.mean(np.abs(a) ** 2))) if a is not None else float("nan")
+    out["nu_range"] = (float(fields["nu"].min() + NU0), float(fields["nu"].max() + NU0))
+    return out
+
+
+def x_independent(ny: int, tau_end: float) -> dict:
+    """The box at N_x = 2 and the 1D DNS from the same slow-manifold state, rtol 10⁻⁵."""
+    from hydro.reduction import slow_manifold
+
+    dns = LayeringDNS(FLOW, 4, ny)
+    z = slow_manifold(dns, dns.landau(), 0.01)
+    started = time.perf_counter()
+    ref = dns.run(amplitude=0.01, tau_end=tau_end, rtol=1e-5, nu_max=None, steady_tol=1e-300,
+                  outputs=2)  # fmt: skip
+    wall_1d = time.perf_counter() - started
+    box = ShearingBoxDNS(FLOW, (8 * WAVELENGTH, 4 * WAVELENGTH), (2, ny))
+    prim = dns.primitive(z)
+    values = (prim[0] - NU0, prim[1], prim[2], prim[3] - box.theta0)
+    initial = {n: np.broadcast_to(v, (2, ny)).copy() for n, v in zip(NAMES, values, strict=True)}
+    res = box.run(initial, tau_end, [tau_end], rtol=1e-5)
+    difference = np.abs(res.nu[-1, 0] + NU0 - ref.nu).max() / (ref.nu.max() - NU0)
+    return {"ny": ny, "wall_1d": wall_1d, "rhs_1d": ref.stats["nfev"], "jac_1d": ref.stats["njev"],
+            "wall_box": res.stats["wall_s"], "steps_box": res.stats["steps"],
+            "rejected_box": res.stats["rejected"], "difference": float(difference),
+            "nu_max": float(ref.nu.max())}  # fmt: skip
 
 
 def tolerance(nx: int, ny: int) -> list[dict]:
@@ -154,12 +218,15 @@ def tolerance(nx: int, ny: int) -> list[dict]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="32² only, 20 s budget")
-    parser.add_argument("--budget", type=float, default=600.0, help="seconds per budget run")
+    parser.add_argument("--budget", type=float, default=900.0, help="seconds per whole run")
     parser.add_argument("--out", default=None, help="output folder")
     args = parser.parse_args()
     out = output_dir(args.out, args.quick)
     grids = ((32, 32),) if args.quick else ((32, 32), (64, 64), (128, 128))
     budget = 20.0 if args.quick else args.budget
+    runs = (
+        ((16, 32, 10.0),) if args.quick else ((32, 64, 1.2e5), (64, 64, 1.2e5), (128, 128, 1.2e5))
+    )
     lines = [
         "# Shearing-box DNS benchmark (generated)",
         "",
@@ -182,18 +249,45 @@ def main() -> None:
         print(lines[-1], flush=True)
     lines += [
         "",
-        f"## How far a run gets in {budget:g} s (from τ = 0, rtol 10⁻⁵)",
+        "## Whole runs from the scenes' noise (rtol 10⁻⁵)",
         "",
-        "| grid | τ reached (of 10⁵) | steps | wall (s) | the transient τ ≤ 2 took (s) | ended |",
-        "|---|---|---|---|---|---|",
+        "Steps (accepted; rejected in brackets) and wall time at τ = 2 (the transient's sheared "
+        "modes gone), τ = 200, saturation (the x-mean ν_max within 1 % of its last deviation) "
+        "and the end; steps per unit τ from τ = 2 to saturation and after it.",
+        "",
+        "| grid | ended | τ = 2 | τ = 200 | saturation | end | steps/τ before | steps/τ after "
+        "| last steps (τ) | end state: rms\\|Ā\\|, ν |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for nx, ny in ((32, 32),) if args.quick else ((64, 64), (128, 128)):
-        r = budget_run(nx, ny, budget)
+    for nx, ny, span in runs:
+        r = whole_run(nx, ny, span, budget)
+        marks = {k: f"{s} ({r['wall'] if k == 'end' else w:.0f} s)" for k, (_, s, w) in
+                 r["marks"].items()}  # fmt: skip
+        sat = r["marks"].get("saturation")
+        sat_cell = f"τ = {sat[0]:.4g}: {marks['saturation']}" if sat else "—"
+        end_cell = f"τ = {r['tau']:.4g}: {r['steps']} [{r['rejected']}] ({r['wall']:.0f} s)"
         lines.append(
-            f"| {r['grid']} | {r['tau']:.4g} | {r['steps']} | {r['wall']:.0f} "
-            f"| {r['transient']:.0f} | {r['ended']} |"
+            f"| {r['grid']} | {r['ended']} | {marks.get('2', '—')} | {marks.get('200', '—')} "
+            f"| {sat_cell} | {end_cell} | {r.get('before', float('nan')):.3g} "
+            f"| {r.get('after', float('nan')):.3g} | {r.get('last_h', float('nan')):.3g} "
+            f"| {r['rms']:.4g}, {r['nu_range'][0]:.3f}–{r['nu_range'][1]:.3f} |"
         )
         print(lines[-1], flush=True)
+    x = x_independent(32 if args.quick else 64, 2e3 if args.quick else 1.2e5)
+    lines += [
+        "",
+        f"## x-independent data (N_y = {x['ny']}, four wavelengths, rtol 10⁻⁵, to the band)",
+        "",
+        "| | wall (s) | steps / right-hand sides | ν_max at the end |",
+        "|---|---|---|---|",
+        f"| 1D DNS (Radau) | {x['wall_1d']:.1f} | {x['rhs_1d']} right-hand sides, "
+        f"{x['jac_1d']} Jacobians | {x['nu_max']:.4f} |",
+        f"| box, N_x = 2 (ROS34PW2) | {x['wall_box']:.1f} | {x['steps_box']} steps "
+        f"({x['rejected_box']} rejected) | ν(y) = the 1D one to {x['difference']:.1e} of its "
+        "deviation |",
+        f"| box / 1D | {x['wall_box'] / x['wall_1d']:.2f} | | |",
+    ]
+    print("\n".join(lines[-4:]), flush=True)
     lines += [
         "",
         "## Tolerance (32 × 64, envelope Ā at τ = 0.16 against rtol 10⁻⁷)",
