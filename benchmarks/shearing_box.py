@@ -170,7 +170,7 @@ def whole_run(nx: int, ny: int, tau_end: float, budget: float) -> dict:
         out["after"] = (steps[-1] - steps[saturated]) / (t[-1] - t[saturated])
         out["last_h"] = float(np.diff(t[-4:]).mean()) if t.size > 4 else float("nan")
     fields = stepper.primitive()
-    a = envelope(box, fields, q) if abs(stepper.strain) < 1e-9 else None
+    a = envelope(box, fields, q) if abs(stepper.strain) < 1e-6 else None
     out["rms"] = float(np.sqrt(np.mean(np.abs(a) ** 2))) if a is not None else float("nan")
     out["nu_range"] = (float(fields["nu"].min() + NU0), float(fields["nu"].max() + NU0))
     return out
