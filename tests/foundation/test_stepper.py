@@ -104,7 +104,7 @@ def test_importing_the_families_lists_every_scheme_of_all_three():
     assert hydro is not None
     tdgl_schemes = set(tdgl.core.stepping.SCHEMES)
     assert tdgl_schemes == {"etdrk4", "etd35", "dop853", "lawson8"}
-    assert set(TABLEAUS) == {"ROS2", "ROS34PW2"}
+    assert set(TABLEAUS) == {"ROS2", "ROS34PW2", "ROS34PRw"}
     expected = tdgl_schemes | set(TABLEAUS) | {"radau"}
     assert expected <= set(STEPPERS)
     assert all(STEPPERS[n] is tdgl.core.stepping.Controller for n in tdgl_schemes)
@@ -181,10 +181,20 @@ def _box_final(scheme: str, steps: int) -> np.ndarray:
 
 
 @pytest.mark.parametrize(
-    ("scheme", "order", "counts"), [("ROS2", 2, (8, 16, 32)), ("ROS34PW2", 3, (4, 8, 16))]
+    ("scheme", "order", "counts"),
+    [("ROS2", 2, (8, 16, 32)), ("ROS34PW2", 3, (4, 8, 16))],
 )
 def test_each_box_method_has_its_order_through_the_contract(scheme, order, counts):
     """Equal steps against ROS34PW2 at 128 steps; measured orders 1.93 and 2.98."""
     reference = _box_final("ROS34PW2", 128)
     errors = [np.abs(_box_final(scheme, n) - reference).max() for n in counts]
     assert _order(BOX_SPAN / np.array(counts), errors) >= order - 0.3, errors
+
+
+def test_ros34prw_loses_its_order_in_the_box_where_w_is_no_jacobian():
+    """At finite amplitude the box's W (the uniform-state blocks) is not ∂F/∂y, and the
+    Rosenbrock method ROS34PRw (not a W-method) falls below its order 3: measured 2.49."""
+    reference = _box_final("ROS34PW2", 128)
+    counts = (4, 8, 16)
+    errors = [np.abs(_box_final("ROS34PRw", n) - reference).max() for n in counts]
+    assert 2.2 < _order(BOX_SPAN / np.array(counts), errors) < 2.8, errors
