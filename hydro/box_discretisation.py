@@ -162,13 +162,16 @@ class BoxDiscretisation:
         return dict(zip(FIELDS, (nu - self.nu0, u, w, theta - self.theta0), strict=True))
 
     # --- right-hand side -----------------------------------------------------------------------
-    def rhs(self, spectra: np.ndarray, strain: float) -> np.ndarray:
+    def rhs(
+        self, spectra: np.ndarray, strain: float, mask: np.ndarray | None = None
+    ) -> np.ndarray:
         """d(spectra)/dτ at strain S (τ = ε²t), de-aliased: the fluxes of
         :meth:`BoxFlux.fluxes` from the fields and their gradients (one forward transform
-        per field differentiated, however often), their divergence in Fourier space."""
+        per field differentiated, however often), their divergence in Fourier space; the
+        modes kept are ``mask`` (default: those of the 2/3 rule at S itself)."""
         g = self.grid_
         sx, sy = g.derivative_symbols(strain)
-        mask = g.mask(strain)
+        mask = g.mask(strain) if mask is None else mask
         c = list(g.inverse(spectra) + self.base[:, None, None])
         transforms: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
@@ -198,6 +201,12 @@ class BoxDiscretisation:
         its three coefficients come from :meth:`jet_blocks` at S = −1, 0, 1, once."""
         b0, b1, b2 = self._block_polynomial
         return b0 + strain * (b1 + strain * b2)
+
+    def block_rate(self, strain: float) -> np.ndarray:
+        """dB_k/dτ at strain S (dS/dτ = 1/ε): the explicit time dependence of the linear
+        part, ∂F/∂τ = (dB_k/dτ) ĉ_k at the uniform state (zero on the k_x = 0 row)."""
+        _, b1, b2 = self._block_polynomial
+        return (b1 + 2.0 * strain * b2) / self.eps
 
     @cached_property
     def _block_polynomial(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
