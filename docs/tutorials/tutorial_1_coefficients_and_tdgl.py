@@ -1,0 +1,8 @@
+"""
+Coefficients and TDGL runs
+==========================
+
+Placeholder.
+"""
+
+print(1)
