@@ -384,9 +384,13 @@ def _sigint_ignored() -> Iterator[None]:
 
 def _importing_main_in_a_worker() -> bool:
     """Whether this is a process started by multiprocessing's "spawn" (a local worker) while it
-    imports the parent's main script as ``__mp_main__``: a script's unguarded top level."""
+    imports the parent's main script as ``__mp_main__``: a script's unguarded top level. That
+    module runs under the name ``__mp_main__``; in a parent process the name stands for its
+    own ``__main__`` (multiprocessing records it so), which a notebook or a documentation build
+    running scripts may have replaced since: not a worker."""
     main = sys.modules.get("__mp_main__")
-    return main is not None and main is not sys.modules.get("__main__")
+    importing = getattr(main, "__name__", None) == "__mp_main__"
+    return importing and main is not sys.modules.get("__main__")
 
 
 def _connect(address: str) -> Any:

@@ -305,6 +305,18 @@ def test_a_script_without_the_main_guard_fails_clearly_and_leaves_no_sweep(
     assert again.stdout.split() == ["2", "2"]
 
 
+def test_a_parent_whose_main_was_replaced_is_not_taken_for_a_worker(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A notebook or a documentation build replaces ``__main__`` after multiprocessing has
+    recorded it as ``__mp_main__``; that process started no one and is not a worker."""
+    import types
+
+    monkeypatch.setitem(sys.modules, "__mp_main__", sys.modules["__main__"])
+    monkeypatch.setitem(sys.modules, "__main__", types.ModuleType("__main__"))
+    assert not sweeps._importing_main_in_a_worker()
+
+
 @pytest.mark.parametrize("where", ["new/out", "existing"])
 @pytest.mark.slow
 def test_a_failed_scheduler_connection_leaves_the_folder_as_found(
