@@ -14,7 +14,7 @@ shearing-box scene is ``granular-tdgl run examples/shearing_box.toml``.
 """
 
 # %%
-# The box and the initial amplitude: |Ā| = 0.01 (1 + ½ cos(2πx/L_x)), modulated along x.
+# The box and the initial amplitude: Ā = 0.01 (1 + ½ cos(2πx/L_x)), real and modulated along x.
 import matplotlib.pyplot as plt
 import numpy as np
 

@@ -43,7 +43,8 @@ spec = sweep_from_dict({"scene": scene, "axes": axes, "plot": "breakdown_tau"})
 # scheduler=ADDRESS)`` the same. Without ``scheduler=`` the sweep starts its own local cluster
 # of processes, one per core (``workers=`` sets how many).
 out = Path(tempfile.mkdtemp()) / "sweep"
-with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=":0") as cluster:
+cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=":0")
+with cluster:
     table = sweep(spec, out, scheduler=cluster.scheduler_address, progress=False)
 print(f"{table.attrs['ran']} points run; files: {sorted(p.name for p in out.iterdir())}")
 print(table[["model.nu0", "initial.seed", "status", "breakdown_tau"]].to_string(index=False))
