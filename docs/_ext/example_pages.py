@@ -8,6 +8,7 @@ A script missing from :data:`PICTURES` fails the build, so that a new example ge
 
 from __future__ import annotations
 
+import hashlib
 import os
 import subprocess
 import sys
@@ -61,7 +62,12 @@ def title(script: Path) -> str:
 
 
 def run(script: Path, args: list[str], out: Path) -> list[Path]:
-    """Run one example in ``out`` (its working directory); the pictures it wrote."""
+    """Run one example in ``out`` (its working directory); the pictures it wrote. A script
+    unchanged since its last run here is not run again (a fresh checkout, as in CI, runs all)."""
+    stamp = hashlib.sha256(script.read_bytes() + repr(args).encode()).hexdigest()
+    done = out / "source.sha256"
+    if done.is_file() and done.read_text() == stamp and (out / "output.txt").is_file():
+        return sorted(out.glob("*.png"))
     out.mkdir(parents=True, exist_ok=True)
     for old in out.glob("*.png"):
         old.unlink()
@@ -79,7 +85,8 @@ def run(script: Path, args: list[str], out: Path) -> list[Path]:
     if proc.returncode != 0:
         msg = f"examples/{script.name} failed:\n{proc.stderr[-2000:]}"
         raise ExtensionError(msg)
-    (out / "output.txt").write_text(proc.stdout, encoding="utf-8")
+    (out / "output.txt").write_text(proc.stdout.replace(str(out), "."), encoding="utf-8")
+    done.write_text(stamp)
     return sorted(out.glob("*.png"))
 
 
