@@ -43,7 +43,6 @@ suppress_warnings = ["config.cache"]  # sphinx-gallery's configuration holds fun
 
 # Markdown: the pages are docs/*.md as they are; headings get GitHub's anchors, which the pages
 # link to (hydro.md#the-bifurcation-diagram-...).
-myst_enable_extensions = ["dollarmath", "colon_fence"]
 myst_heading_anchors = 4
 
 # API reference from the docstrings (Google style: Args, Returns, Raises, Attributes)

@@ -177,6 +177,25 @@ def test_every_page_of_the_site_is_built(site: Path) -> None:
     assert not absent, absent
 
 
+PUBLIC = {
+    "coefficients": "coefficients", "tdgl": "tdgl", "hydro": "hydro",
+    "continuation": "continuation", "particles": "particles",
+    "granular_tdgl.scene": "granular_tdgl", "granular_tdgl.run": "granular_tdgl",
+}  # fmt: skip
+"""Each package's ``__all__`` and the API page that documents it."""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("package", sorted(PUBLIC))
+def test_every_public_name_has_an_api_entry(site: Path, package: str) -> None:
+    """Each name of ``__all__`` has an entry, under the package's name or under the module
+    that defines it (a constant's entry is where its docstring is)."""
+    module = importlib.import_module(package)
+    ids = parse(site / "api" / f"{PUBLIC[package]}.html").ids
+    absent = [n for n in module.__all__ if not any(i.endswith(f".{n}") for i in ids)]
+    assert not absent, f"{package}: no API entry for {absent}"
+
+
 @pytest.mark.slow
 def test_an_equation_label_links_to_its_row(site: Path) -> None:
     api = (site / "api" / "coefficients.html").read_text(encoding="utf-8")
