@@ -53,12 +53,17 @@ NOTES = {
 FOLDER = "generated/examples"
 
 
+UNTITLED = {"readme_snippet": "The README's library example: a TDGL run and its plot"}
+"""Titles of the scripts without a docstring."""
+
+
 def title(script: Path) -> str:
-    """The first line of the script's docstring (or its name)."""
+    """The first paragraph of the script's docstring, on one line (or :data:`UNTITLED`)."""
     text = script.read_text(encoding="utf-8")
-    if text.startswith('"""'):
-        return text[3:].split("\n", 1)[0].strip().rstrip(".").replace('"""', "")
-    return script.stem.replace("_", " ")
+    if not text.startswith('"""'):
+        return UNTITLED.get(script.stem, script.stem.replace("_", " "))
+    first = text[3:].split('"""', 1)[0].strip().split("\n\n", 1)[0]
+    return " ".join(first.split()).rstrip(".")
 
 
 def run(script: Path, args: list[str], out: Path) -> list[Path]:
