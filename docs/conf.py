@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import os
 import re
 import sys
@@ -124,7 +125,18 @@ def _source(app, docname: str, source: list[str]) -> None:
     source[0] = text
 
 
+def _quiet_root_logger(app) -> None:
+    """furo's accessible-pygments calls ``logging.basicConfig(level=INFO)`` when imported: a
+    handler on the root logger that prints every library's INFO records (py-pde's, Dask's)
+    during the tutorials. It keeps warnings."""
+    root = logging.getLogger()
+    root.setLevel(logging.WARNING)
+    for handler in root.handlers:
+        handler.setLevel(logging.WARNING)
+
+
 def setup(app) -> None:
+    app.connect("builder-inited", _quiet_root_logger, priority=100)
     app.connect("autodoc-process-docstring", _plain_bars_and_stars, priority=390)
     app.connect("autodoc-process-docstring", _inline_type_guard, priority=400)
     app.connect("source-read", _source)
