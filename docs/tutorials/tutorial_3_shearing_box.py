@@ -43,9 +43,13 @@ for t, amp in zip((0.0, 0.1, 0.2), amplitude, strict=True):
 # The area fraction ν − ν0 at the start and at τ = 0.2 (laboratory coordinates at τ = 0,
 # the layers run along the flow x):
 fig, axes = plt.subplots(1, 2, layout="constrained", figsize=(8, 3.6), sharey=True)
+scaled = 1e4 * res.nu  # ν − ν0 in units of 10⁻⁴, one colour scale for both panels
+top = abs(scaled[[0, 2]]).max()
 for ax, i, t in zip(axes, (0, 2), (0.0, 0.2), strict=True):
-    image = ax.pcolormesh(x / lam, y / lam, res.nu[i], shading="auto", cmap="RdBu_r")
+    image = ax.pcolormesh(
+        x / lam, y / lam, scaled[i], shading="auto", cmap="RdBu_r", vmin=-top, vmax=top
+    )
     ax.set(xlabel="x / λ (along the flow)", title=f"τ = {t:.1f}")
-    fig.colorbar(image, ax=ax, label="ν − ν0")
 axes[0].set_ylabel("y / λ (across the flow)")
+fig.colorbar(image, ax=axes, label="(ν − ν0) × 10⁴")
 fig.suptitle("shearing-box DNS, e = 0.99, ν0 = 0.4, ε = 0.01, 16 × 32 modes", fontsize=10)
