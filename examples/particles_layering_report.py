@@ -35,8 +35,13 @@ from particles.column import BandShape, band_shape
 
 LATE = 0.2
 """The last fraction of the common strain whose profiles make the late state."""
-BAND_CLOSURES = (Closure("torquato", "garzo-dufty"), Closure("torquato", "paper"))
-"""The closures whose steady band is computed (a g whose range reaches the band's density)."""
+BANDS = (
+    (Closure("torquato", "garzo-dufty"), 1),
+    (Closure("torquato", "garzo-dufty"), 2),
+    (Closure("torquato", "paper"), 1),
+)
+"""The (closure, box mode m) whose steady band is computed: Torquato's g, whose range reaches
+the bands' density (up to its pole at random close packing, ν = 0.82)."""
 
 
 @dataclass(frozen=True)
@@ -137,15 +142,9 @@ def main() -> None:
     late = aligned_late_profile(ens)
     grains_band = band_shape(late, ens.height)
     bands = {}
-    for closure in BAND_CLOSURES:
-        for mode in (1, 2):
-            y, nu, message = hydro_band(ens, closure, mode, a.hydro_cache)
-            bands[(closure.label, mode)] = (
-                y,
-                nu,
-                band_shape(nu, ens.height, smoothing=1),
-                message,
-            )
+    for closure, mode in BANDS:
+        y, nu, message = hydro_band(ens, closure, mode, a.hydro_cache)
+        bands[(closure.label, mode)] = (y, nu, band_shape(nu, ens.height, smoothing=1), message)
     write_table(a.table, ens, fits, rates, grains_band, bands, a.runs)
     figure(a.figure, ens, fits, closures, late, bands)
 
@@ -213,6 +212,21 @@ def figure(path, ens, fits, closures, late, bands) -> None:
     for c in closures:
         rates = [1e3 * layering.hydro_rate(c, ens.e, ens.nu0, 2 * np.pi / q) for q in k]
         ax[0, 1].plot(k, rates, styles[c.g_name], color=colours[c.transport], label=c.label, lw=1)
+    ax[0, 1].errorbar(
+        [2 * np.pi / f.wavelength for f in fits],
+        [1e3 * f.sigma for f in fits],
+        yerr=[1e3 * f.error for f in fits],
+        fmt="ko",
+        label="grains",
+    )
+    ax[0, 1].axhline(0.0, color="0.6", lw=0.5)
+    ax[0, 1].set(
+        xlabel="k d (k = 2πm/L_y)",
+        ylabel="10³ σ per unit strain",
+        ylim=(-3.0, 4.0),
+        title="growth rates: grains against the hydrodynamics (1 − e² literal)",
+    )
+    ax[0, 1].legend(fontsize=7, ncols=2, loc="lower left")
     seed0 = smoothed(ens.profiles[0])
     image = ax[1, 0].imshow(
         seed0.T,

@@ -41,9 +41,12 @@ collisions per disk) and growth is fitted."""
 LAGS = (25.0, 150.0)
 """The lags Δ (in strain) over which ln|ρ(Δ)| is fitted: past the fast modes' decay (a few
 strain units at e = 0.7, ν0 = 0.6), short against 1/|σ| (hundreds)."""
-LINEAR_LIMIT = 0.04
+LINEAR_LIMIT = 0.08
 """The largest rms |n_m| (over the seeds) of any mode inside the linear window: a density
-contrast of about 8 %."""
+contrast 2|n_m| of 16 %, whose harmonics (∝ |n_m|²) stay below the noise N^{−1/2} of a column
+of a few thousand disks."""
+SMOOTHING = 10
+"""Samples of the running mean that decides where the linear window ends."""
 
 
 def hydro_rate(closure: Closure, e: float, nu0: float, wavelength: float) -> float:
@@ -70,9 +73,14 @@ def hydro_rates(
 
 
 def linear_window(strain: np.ndarray, modes: np.ndarray) -> tuple[float, float]:
-    """[:data:`START`, the first strain at which a mode's rms |n_m| over the seeds exceeds
+    """[:data:`START`, the first strain at which a mode's rms |n_m| over the seeds, in a running
+    mean over :data:`SMOOTHING` samples (one sample's noise is not growth), exceeds
     :data:`LINEAR_LIMIT`] (``modes``: shape (seeds, samples, M))."""
-    rms = np.sqrt(np.mean(np.abs(modes) ** 2, axis=0)).max(axis=1)
+    power = np.mean(np.abs(modes) ** 2, axis=0)
+    width = min(SMOOTHING, power.shape[0])
+    kernel = np.ones(width) / width
+    running = np.array([np.convolve(p, kernel, mode="same") for p in power.T]).T
+    rms = np.sqrt(running).max(axis=1)
     beyond = np.flatnonzero((rms > LINEAR_LIMIT) & (strain > START))
     end = float(strain[beyond[0]]) if beyond.size else float(strain[-1])
     return START, end

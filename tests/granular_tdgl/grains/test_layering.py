@@ -52,12 +52,18 @@ def test_the_fit_recovers_known_rates_of_stable_and_growing_modes(seeds: int) ->
 
 
 def test_the_linear_window_ends_where_a_mode_grows_large() -> None:
-    strain = np.arange(0.0, 1000.0, 10.0)
+    """A mode growing as 1e-3·e^{5e-3 γ}: the window ends within one running mean of where
+    it crosses the limit; one noisy sample above the limit does not end it."""
+    strain = np.arange(0.0, 1500.0, 5.0)
     n = 1e-3 * np.exp(5e-3 * strain)[None, :, None] * np.ones((3, 1, 2))
+    crossing = np.log(layering.LINEAR_LIMIT / 1e-3) / 5e-3
+    half = layering.SMOOTHING / 2 * 5.0
     start, end = layering.linear_window(strain, n)
     assert start == layering.START
-    assert 1e-3 * np.exp(5e-3 * end) > layering.LINEAR_LIMIT
-    assert 1e-3 * np.exp(5e-3 * (end - 10.0)) <= layering.LINEAR_LIMIT
+    assert crossing - half <= end <= crossing + half
+    quiet = np.full((3, strain.size, 1), 1e-2, dtype=complex)
+    quiet[:, 100] = 0.2  # a sample at 2.5 times the limit
+    assert layering.linear_window(strain, quiet)[1] == strain[-1]
 
 
 def test_too_few_seeds_are_refused() -> None:
