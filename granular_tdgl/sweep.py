@@ -4,9 +4,10 @@ Design (docs/sweeps.md):
 
 * The engine is dask.distributed, nothing home-made: a ``LocalCluster`` (processes, one
   thread each) by default, or ``Client(address)`` of a running cluster. Each point is one
-  task (:func:`granular_tdgl.sweep_point.run_point`, the ``granular-tdgl run`` code path) with a
-  deterministic key ``tdgl-sweep-<sweep hash>-<index>`` and ``retries``; results are taken
-  with ``as_completed`` and appended to ``DIR/sweep.csv`` as they come.
+  task, the task of the sweep's kind of point (:mod:`granular_tdgl.sweep_kinds`: the
+  ``granular-tdgl run`` code path for a scene, the ``granular-tdgl particles`` one for
+  grains), with a deterministic key ``tdgl-sweep-<sweep hash>-<index>`` and ``retries``;
+  results are taken with ``as_completed`` and appended to ``DIR/sweep.csv`` as they come.
 * A worker lost mid-point: the scheduler re-runs the task elsewhere (up to
   ``distributed.scheduler.allowed-failures``, set to ``retries`` for a local cluster); the
   row is written once, when the task's result arrives. A task that still fails is an
@@ -38,7 +39,8 @@ from pathlib import Path
 from typing import Any
 
 from .lock import LOCKFILE, OutputLockedError, output_lock
-from .sweep_schema import RESULTS, Sweep, SweepError
+from .sweep_kinds import TEXT
+from .sweep_schema import Sweep, SweepError
 
 SPEC = "sweep.json"
 POINTS = "points"
@@ -119,6 +121,7 @@ def sweep(
             as it found it.
     """
     require_extra()  # before the first module that imports pandas or distributed
+    spec.kind.require()  # the kind's own extra (LAMMPS for particle points), in one line
     from . import sweep_table
 
     if _importing_main_in_a_worker():
@@ -256,7 +259,7 @@ def _spec_record(spec: Sweep) -> dict[str, Any]:
 
 def _check_disk(spec: Sweep, out: Path, count: int) -> None:
     """Refuse before starting if the points' files would not fit on the disk of ``out``."""
-    need = count * per_point_bytes(spec)
+    need = count * spec.kind.point_bytes(spec)
     free = shutil.disk_usage(out).free
     if need > free:
         msg = (
@@ -265,20 +268,6 @@ def _check_disk(spec: Sweep, out: Path, count: int) -> None:
             "'summary' or fewer points"
         )
         raise SweepError(msg)
-
-
-def per_point_bytes(spec: Sweep) -> int:
-    """Disk a point needs for its ``keep`` (its table row included), from the largest grid."""
-    grids = spec.axes.get("domain.points", [spec.base.domain.points])
-    cells = max(math.prod(points) for points in grids)
-    frame = 16 * cells
-    if spec.keep == "summary":
-        return 512
-    if spec.keep == "final":
-        return frame + 1024
-    t = spec.base.time
-    frames = math.ceil((t.end - t.start) / t.interval) + 1
-    return frames * frame + 500_000  # plus the PNG plots
 
 
 def _run(
@@ -328,7 +317,6 @@ def _submit(
     from tqdm import tqdm
 
     from . import sweep_table
-    from .sweep_point import run_point
 
     table = out / sweep_table.FILENAME
     by_key: dict[str, Any] = {}
@@ -338,7 +326,7 @@ def _submit(
             key = f"tdgl-sweep-{spec.identity}-{point.index}"
             directory = str((out / POINTS / f"{point.index:06d}").resolve())
             future = client.submit(
-                run_point,
+                spec.kind.task,
                 spec.scene_data(point),
                 spec.keep,
                 directory,
@@ -356,8 +344,8 @@ def _submit(
                 try:
                     results = future.result()
                 except Exception as err:  # the task failed every retry, or lost its workers
-                    results = dict.fromkeys(RESULTS, math.nan)
-                    results.update(status="error", stop="", worker="")
+                    results = {k: "" if k in TEXT else math.nan for k in spec.results}
+                    results["status"] = "error"
                     results["error"] = f"{type(err).__name__}: {err}"
                 row = {"index": point.index, **point.values, "seed": point.seed, **results}
                 sweep_table.append(table, names, row)

@@ -6,7 +6,7 @@ during heartbeat" with a traceback, which would bury the sweep's one-line messag
 dropped: for the cluster the sweep owns, the records of the client process (scheduler,
 nannies) go to ``DIR/logs/client.log`` and each worker's to ``DIR/logs/worker-NAME.log``, one
 file per process. Workers of a cluster given by ``--scheduler`` belong to whoever started it
-and keep their logging.
+and keep their logging. :func:`worker_address` names the worker a row comes from.
 """
 
 from __future__ import annotations
@@ -62,3 +62,13 @@ class WorkerLog(WorkerPlugin):
         for old in list(logger.handlers):
             logger.removeHandler(old)
         logger.addHandler(_file_handler(Path(self.folder) / f"worker-{worker.name}.log"))
+
+
+def worker_address() -> str:
+    """The address of the Dask worker running this task ("local" outside a worker)."""
+    from distributed import get_worker
+
+    try:
+        return str(get_worker().address)
+    except ValueError:
+        return "local"

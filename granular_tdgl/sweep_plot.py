@@ -20,8 +20,7 @@ import pandas as pd
 
 from tdgl.analysis import figures
 
-from .scene import parameter_point
-from .sweep_schema import SEED_KEY, Sweep
+from .sweep_schema import Sweep
 
 KEYS = {
     "model.nu0": ("ν0", "area fraction ν0"),
@@ -100,7 +99,7 @@ def plot_table(table: Any, sweep: Sweep, path: Path) -> Path | None:
     """Draw ``sweep.plot`` against the first non-seed axis; return the file (None if the
     table has no such numeric column or no finite value to draw)."""
     y = sweep.plot
-    axes = [k for k in sweep.axes if k != SEED_KEY] or list(sweep.axes)
+    axes = [k for k in sweep.axes if k != sweep.seed_key] or list(sweep.axes)
     x, families = axes[0], axes[1:]
     numeric = pd.api.types.is_numeric_dtype
     if y not in table or not numeric(table[y]) or not numeric(table[x]):
@@ -121,7 +120,7 @@ def plot_table(table: Any, sweep: Sweep, path: Path) -> Path | None:
     fig = figures.new_figure(8.0, 7.0 if deviations else 4.8)
     panels = fig.subplots(2 if deviations else 1, 1, sharex=True, squeeze=False)[:, 0]
     ax = panels[0]
-    spread = SEED_KEY in sweep.axes and len(sweep.axes[SEED_KEY]) > 1
+    spread = sweep.seed_key in sweep.axes and len(sweep.axes[sweep.seed_key]) > 1
     for k, (name, stats, capped) in enumerate(curves):
         marker, line = _STYLES[k % len(_STYLES)]
         (drawn,) = ax.plot(stats.index, stats["mean"], marker + line, ms=4, label=name)
@@ -150,7 +149,7 @@ def plot_table(table: Any, sweep: Sweep, path: Path) -> Path | None:
         ax.legend(fontsize=7, loc="best")
     swept = {k: _swept(v) for k, v in sweep.axes.items()}
     others = [f"{_short(k)} = {v}" for k, v in swept.items() if not k.startswith("model.")]
-    point = parameter_point(sweep.base, swept)
+    point = sweep.kind.title(sweep.base, swept)
     figures.title(
         fig,
         f"sweep {sweep.name!r}, {len(table)} runs: {what} against {_short(x)}",

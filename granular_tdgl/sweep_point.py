@@ -4,6 +4,8 @@
 off) and returns the table row. A scene value that is invalid at this point (``SceneError``,
 ``ValueError`` from the run's checks) is a result: an "error" row with the message. Any other
 exception propagates, so that Dask re-runs the task (``retries``) and the engine records it.
+The run's modules are imported by the task, on the worker: loading a sweep file does not pay
+for them.
 """
 
 from __future__ import annotations
@@ -13,14 +15,30 @@ import shutil
 import tempfile
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import run as runner
-from .runfile import RunFile
-from .scene import scene_from_dict
-from .sweep_schema import RESULTS
+if TYPE_CHECKING:
+    from .run import RunResult
+
+RESULTS = (
+    "status",
+    "stop",
+    "tau_end",
+    "max_amplitude",
+    "mean_amplitude",
+    "breakdown_tau",
+    "breakdown_amplitude",
+    "blowup_time",
+    "dominant_wavenumber",
+    "xi_coherence",
+    "steps",
+    "error",
+    "worker",
+    "wall_time",
+)
+"""The result columns of a scene's row, after the index, the axes and the seed."""
 
 
 def run_point(data: dict[str, Any], keep: str, directory: str) -> dict[str, Any]:
@@ -32,9 +50,14 @@ def run_point(data: dict[str, Any], keep: str, directory: str) -> dict[str, Any]
             frame as ``DIRECTORY/final.npy``) or "all" (keep ``run.h5`` and the plots).
         directory: the point's output directory (used for "final" and "all").
     """
+    from . import run as runner
+    from .runfile import RunFile
+    from .scene import scene_from_dict
+    from .sweep_logs import worker_address
+
     begun = time.perf_counter()
     row: dict[str, Any] = dict.fromkeys(RESULTS, math.nan)
-    row.update(status="error", stop="", error="", worker=_worker())
+    row.update(status="error", stop="", error="", worker=worker_address())
     scratch = Path(tempfile.mkdtemp(prefix="tdgl-point-")) if keep != "all" else None
     out = scratch if scratch is not None else Path(directory)
     try:
@@ -58,7 +81,7 @@ def run_point(data: dict[str, Any], keep: str, directory: str) -> dict[str, Any]
 
 
 def _results(
-    result: runner.RunResult, times: np.ndarray, peaks: np.ndarray, last: np.ndarray
+    result: RunResult, times: np.ndarray, peaks: np.ndarray, last: np.ndarray
 ) -> dict[str, Any]:
     """The summary fields of a finished run."""
     row: dict[str, Any] = {
@@ -97,13 +120,3 @@ def xi_coherence(data: np.ndarray) -> float:
     if magnitude == 0:
         return math.nan
     return float(np.abs(data.mean(axis=0)).mean() / magnitude)
-
-
-def _worker() -> str:
-    """The address of the Dask worker running this task ("local" outside a worker)."""
-    try:
-        from distributed import get_worker
-
-        return str(get_worker().address)
-    except (ImportError, ValueError):
-        return "local"

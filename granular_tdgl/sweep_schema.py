@@ -2,6 +2,7 @@
 
 Schema (docs/sweeps.md)::
 
+    kind = "scene"                        # or "particles" (granular_tdgl.sweep_kinds)
     scene = "granular_layering_1d.toml"   # a path relative to this file, or an inline table
     keep = "summary"                      # "summary" | "final" | "all"
     combine = "product"                   # or "zip" (all axes of equal length)
@@ -23,7 +24,9 @@ an old spelling (``"model.method"``) is translated, with a one-line notice
 the scene schema here, before any point runs (:func:`granular_tdgl.scene.check_value`: type,
 choices, sign rules); a point whose values are each valid but together make an invalid scene
 (ν0 = 0.75 for the granular model) is recorded as an "error" row when it runs
-(:mod:`granular_tdgl.sweep`). This module is pure Python (tomllib, hashlib, json) plus numpy.
+(:mod:`granular_tdgl.sweep`). What differs between the kinds of point (how a base is read, its
+keys checked, a point run) is asked of the kind (:class:`~granular_tdgl.sweep_kinds.PointKind`).
+This module is pure Python (tomllib, hashlib, json) plus numpy.
 """
 
 from __future__ import annotations
@@ -41,36 +44,16 @@ import numpy as np
 
 from foundation.memory import check_memory
 
-from .scene import Scene, SceneError, check_value, current, load_scene, scene_from_dict
+from .scene import SceneError
+from .sweep_kinds import KINDS, SCENE, PointKind
 
-KEEPS = ("summary", "final", "all")
 COMBINES = ("product", "zip")
 SPACINGS = ("linear", "log")
-SEED_KEY = "initial.seed"
 MAX_POINTS = 100_000
 POINT_BYTES = 512
 """Memory of one point while the sweep's points are listed (430 B measured at 10⁵ points:
 its values, seed and index); a larger ``max_points`` is still bounded by the memory."""
-_TOP = {"scene", "keep", "combine", "retries", "max_points", "plot", "axes", "name"}
-RESULTS = (
-    "status",
-    "stop",
-    "tau_end",
-    "max_amplitude",
-    "mean_amplitude",
-    "breakdown_tau",
-    "breakdown_amplitude",
-    "blowup_time",
-    "dominant_wavenumber",
-    "xi_coherence",
-    "steps",
-    "error",
-    "worker",
-    "wall_time",
-)
-"""The result columns of a row, after the index, the axes and the seed."""
-PLOTTABLE = tuple(r for r in RESULTS if r not in ("status", "stop", "error", "worker"))
-"""The numeric result columns, which ``plot`` may name."""
+_TOP = {"kind", "scene", "keep", "combine", "retries", "max_points", "plot", "axes", "name"}
 VOLATILE = ("worker", "wall_time")
 """Columns that depend on where and how fast a point ran, not on the point."""
 
@@ -108,16 +91,29 @@ class Sweep:
         retries: how often a point's task is re-run after it raised or lost its worker.
         max_points: the largest number of points accepted.
         plot: the result column drawn in ``sweep.png``.
+        kind: the kind of point (:mod:`granular_tdgl.sweep_kinds`): a scene's run, or a
+            particle check.
     """
 
     name: str
-    base: Scene
+    base: Any
     axes: dict[str, list[Any]]
     keep: str = "summary"
     combine: str = "product"
     retries: int = 2
     max_points: int = MAX_POINTS
     plot: str = "tau_end"
+    kind: PointKind = SCENE
+
+    @property
+    def results(self) -> tuple[str, ...]:
+        """tuple[str, ...]: the result columns of a row (the kind's)"""
+        return self.kind.results
+
+    @property
+    def seed_key(self) -> str:
+        """str: the dotted key of a point's seed (the kind's)"""
+        return self.kind.seed_key
 
     @property
     def size(self) -> int:
@@ -128,9 +124,10 @@ class Sweep:
     @property
     def identity(self) -> str:
         """str: a hash of the base scene, the axes and how they combine"""
-        text = json.dumps(
-            [self.base.to_dict(), self.axes, self.combine], sort_keys=True, default=str
-        )
+        what = [self.base.to_dict(), self.axes, self.combine]
+        if self.kind is not SCENE:  # a scene sweep's hash is what it was before kinds
+            what.append(self.kind.name)
+        text = json.dumps(what, sort_keys=True, default=str)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def points(self) -> list[Point]:
@@ -140,11 +137,12 @@ class Sweep:
             combos = zip(*self.axes.values(), strict=True)
         else:
             combos = _product([self.axes[k] for k in keys])
-        base_seed = self.base.initial.seed
+        section, key = self.seed_key.split(".")
+        base_seed = self.base.to_dict()[section][key]
         points = []
         for index, combo in enumerate(combos):
             values = dict(zip(keys, combo, strict=True))
-            seed = values.get(SEED_KEY)
+            seed = values.get(self.seed_key)
             if seed is None:
                 seed = derived_seed(base_seed, point_key(values))
             points.append(Point(index, values, int(seed)))
@@ -153,7 +151,8 @@ class Sweep:
     def scene_data(self, point: Point) -> dict[str, Any]:
         """The point's scene as plain data (validated where it runs, by the point's task)."""
         data = self.base.to_dict()
-        data["initial"]["seed"] = point.seed
+        section, key = self.seed_key.split(".")
+        data[section][key] = point.seed
         for key, value in point.values.items():
             section, name = key.split(".")
             data[section][name] = copy.deepcopy(value)
@@ -206,28 +205,29 @@ def sweep_from_dict(data: dict[str, Any], base_dir: Path | None = None) -> Sweep
     if unknown:
         msg = f"unknown sweep key {unknown[0]!r} (keys: {', '.join(sorted(_TOP))})"
         raise SweepError(msg)
-    base = _base_scene(data.get("scene"), Path.cwd() if base_dir is None else base_dir)
-    keep = _choice("keep", data.get("keep", "summary"), KEEPS)
+    kind = KINDS[_choice("kind", data.get("kind", SCENE.name), tuple(KINDS))]
+    base = _base_scene(kind, data.get("scene"), Path.cwd() if base_dir is None else base_dir)
+    keep = _choice("keep", data.get("keep", "summary"), kind.keeps)
     combine = _choice("combine", data.get("combine", "product"), COMBINES)
     retries = _integer("retries", data.get("retries", 2), 0)
     max_points = _integer("max_points", data.get("max_points", MAX_POINTS), 1)
-    axes = _axes(data.get("axes"), base, combine, max_points)
-    plot = data.get("plot", "tau_end")
-    if plot not in PLOTTABLE:  # known before any point runs: refused here, not after the run
-        msg = f"plot = {plot!r}: not a numeric result column; one of {', '.join(PLOTTABLE)}"
+    axes = _axes(data.get("axes"), base, kind, combine, max_points)
+    plot = data.get("plot", kind.plot)
+    if plot not in kind.numeric:  # known before any point runs: refused here, not after the run
+        msg = f"plot = {plot!r}: not a numeric result column; one of {', '.join(kind.numeric)}"
         raise SweepError(msg)
     name = str(data.get("name", "sweep"))
-    return Sweep(name, base, axes, keep, combine, retries, max_points, plot)
+    return Sweep(name, base, axes, keep, combine, retries, max_points, plot, kind)
 
 
-def _base_scene(value: Any, base_dir: Path) -> Scene:
-    """The base scene: a path relative to the sweep file, or an inline scene table."""
+def _base_scene(kind: PointKind, value: Any, base_dir: Path) -> Any:
+    """The base scene of the kind: a path relative to the sweep file, or an inline table."""
     if isinstance(value, str):
         path = Path(value)
-        return load_scene(path if path.is_absolute() else base_dir / path)
+        return kind.from_file(path if path.is_absolute() else base_dir / path)
     if isinstance(value, dict):
         data = {"base": str(base_dir), **value}
-        return scene_from_dict(data)
+        return kind.from_dict(data)
     msg = f"scene = {value!r}: give a scene file path or an inline [scene] table"
     raise SweepError(msg)
 
@@ -248,7 +248,9 @@ def _integer(key: str, value: Any, low: int) -> int:
     return value
 
 
-def _axes(table: Any, base: Scene, combine: str, max_points: int) -> dict[str, list[Any]]:
+def _axes(
+    table: Any, base: Any, kind: PointKind, combine: str, max_points: int
+) -> dict[str, list[Any]]:
     """Every axis as a list of values; keys must be existing dotted scene keys. The number of
     points is counted from the axis lengths and refused beyond ``max_points`` before any
     grid axis is built (a count of 10⁹ would need gigabytes)."""
@@ -256,7 +258,7 @@ def _axes(table: Any, base: Scene, combine: str, max_points: int) -> dict[str, l
         msg = '[axes] is missing or empty: give at least one axis, e.g. "model.nu0" = [0.4]'
         raise SweepError(msg)
     scene = base.to_dict()
-    spelled = {current(key, None)[0]: spec for key, spec in table.items()}  # today's spelling
+    spelled = {kind.spell(key, None)[0]: spec for key, spec in table.items()}  # today's spelling
     if len(spelled) < len(table):
         msg = f"[axes] names one key twice, by its old and its new spelling: {', '.join(table)}"
         raise SweepError(msg)
@@ -267,8 +269,8 @@ def _axes(table: Any, base: Scene, combine: str, max_points: int) -> dict[str, l
         if not isinstance(scene.get(section), dict) or name not in scene[section]:
             sections = ", ".join(k for k, v in scene.items() if isinstance(v, dict))
             msg = (
-                f"axis {key!r}: not a scene key; give 'section.key' with a section among "
-                f"{sections} and a key of that section (docs/scenes.md)"
+                f"axis {key!r}: not a {kind.name} key; give 'section.key' with a section "
+                f"among {sections} and a key of that section ({kind.docs})"
             )
             raise SweepError(msg)
         lengths[key] = _axis_length(key, spec)
@@ -292,13 +294,13 @@ def _axes(table: Any, base: Scene, combine: str, max_points: int) -> dict[str, l
     except ValueError as err:
         raise SweepError(str(err)) from None
     axes = {
-        key: [current(key, value)[1] for value in _axis_values(key, spec)]
+        key: [kind.spell(key, value)[1] for value in _axis_values(key, spec)]
         for key, spec in table.items()
     }
     for key, values in axes.items():
         for i, value in enumerate(values):
             try:
-                check_value(key, value)
+                kind.check_value(key, value)
             except SceneError as err:
                 msg = f"axis {key!r}, value {i} ({value!r}): {err}"
                 raise SweepError(msg) from None

@@ -1,7 +1,8 @@
 """The sweep table ``DIR/sweep.csv``: one row per point, appended as points finish.
 
 Columns: ``index``, one per axis (named by its dotted key), ``seed`` (unless an axis sets
-it), then :data:`granular_tdgl.sweep_point.RESULTS`. Every row is written and flushed when its
+it), then the results of the sweep's kind of point (:attr:`Sweep.results
+<granular_tdgl.sweep_schema.Sweep.results>`). Every row is written and flushed when its
 point finishes, so an interrupted sweep leaves a complete table of what ran; at the end the
 rows are rewritten sorted by index (:func:`finish`), so the file does not depend on the order
 of completion.
@@ -16,15 +17,15 @@ from typing import Any
 
 import pandas as pd
 
-from .sweep_schema import RESULTS, SEED_KEY, Sweep
+from .sweep_schema import Sweep
 
 FILENAME = "sweep.csv"
 
 
 def columns(sweep: Sweep) -> list[str]:
     """The table's columns, in order."""
-    seed = [] if SEED_KEY in sweep.axes else ["seed"]
-    return ["index", *sweep.axes, *seed, *RESULTS]
+    seed = [] if sweep.seed_key in sweep.axes else ["seed"]
+    return ["index", *sweep.axes, *seed, *sweep.results]
 
 
 def done(path: Path) -> set[int]:

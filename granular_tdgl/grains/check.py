@@ -11,6 +11,7 @@ logs of T, p and −P_xy ratios). One process writes into OUT at a time (the out
 
 from __future__ import annotations
 
+import math
 import sys
 from dataclasses import dataclass, field
 from importlib.metadata import PackageNotFoundError, version
@@ -28,6 +29,8 @@ from particles.shear import BLOCK_STRAIN
 from ..lock import output_lock
 from .tables import BlockWriter, comparison, write_base_state, write_closures
 
+PARAMETERS = ("e", "nu0", "particles", "strain", "seed", "stiffness")
+"""The arguments of :func:`check` that set the run."""
 BYTES_PER_PARTICLE = 4096
 """LAMMPS's memory per disk (atoms, neighbour lists, ghosts), generously."""
 
@@ -58,6 +61,33 @@ def provenance(shear: UniformShear) -> list[str]:
     ]
 
 
+def check_parameter(name: str, value: Any, label: str) -> Any:
+    """One argument of :func:`check` checked (``label`` names it in the one-line error); the
+    value, as the run takes it."""
+    if name == "e":
+        return float(check_range(label, value, 0.0, 1.0, closed_high=True))
+    if name == "nu0":
+        return float(check_range(label, value, 0.0, 0.72, closed_high=True))
+    if name == "particles":
+        count = integer_at_least(label, value, 16)
+        check_memory(label, count, BYTES_PER_PARTICLE * count)
+        return count
+    if name == "strain":
+        strain = real_scalar(label, value, positive=True)
+        least = 2 * MIN_STATIONARY * BLOCK_STRAIN
+        if strain < least:
+            blocks = f"{2 * MIN_STATIONARY} blocks of {BLOCK_STRAIN:g}"
+            msg = f"{label} = {strain:g}: at least {least:g} ({blocks})"
+            raise ValueError(msg)
+        return strain
+    if name == "seed":
+        return integer_at_least(label, value, 0)
+    if name == "stiffness":
+        return float(check_range(label, value, 1e3, math.inf, closed_low=True))
+    msg = f"{label}: not a parameter of the particle check ({', '.join(PARAMETERS)})"
+    raise ValueError(msg)
+
+
 def check(
     e: float,
     nu0: float,
@@ -70,16 +100,9 @@ def check(
     progress: bool = True,
 ) -> CheckResult:
     """Run the particle check into ``out`` (module docstring); Ctrl-C keeps what was run."""
-    check_range("--e", e, 0.0, 1.0, closed_high=True)
-    check_range("--nu0", nu0, 0.0, 0.72, closed_high=True)
-    integer_at_least("--particles", particles, 16)
-    check_memory("--particles", particles, BYTES_PER_PARTICLE * particles)
-    real_scalar("--strain", strain, positive=True)
-    least = 2 * MIN_STATIONARY * BLOCK_STRAIN
-    if strain < least:
-        blocks = f"{2 * MIN_STATIONARY} blocks of {BLOCK_STRAIN:g}"
-        msg = f"--strain = {strain:g}: at least {least:g} ({blocks})"
-        raise ValueError(msg)
+    given = {"e": e, "nu0": nu0, "particles": particles, "strain": strain, "seed": seed}
+    for name, value in (given | {"stiffness": stiffness}).items():
+        check_parameter(name, value, f"--{name}")
     lammps_module()  # a missing [particles] extra is refused before OUT is made
     result = CheckResult()
     with output_lock(out):
