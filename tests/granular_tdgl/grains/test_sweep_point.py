@@ -105,13 +105,13 @@ def test_bad_particle_axes_are_refused_naming_the_key(tmp_path: Path) -> None:
     base = {"kind": "particles", "scene": {"model": {"e": 0.9, "nu0": 0.3}}}
     with pytest.raises(SweepError, match=r"axis 'model\.e', value 1 \(1\.5\): model\.e = 1\.5"):
         sweep_from_dict({**base, "axes": {"model.e": [0.9, 1.5]}})
-    with pytest.raises(SweepError, match="axis 'model.eps': not a particles key"):
+    with pytest.raises(SweepError, match=r"axis 'model\.eps': not a particles key"):
         sweep_from_dict({**base, "axes": {"model.eps": [0.1]}})
-    with pytest.raises(SweepError, match="particles.strain = 4: at least 16"):
+    with pytest.raises(SweepError, match=r"particles\.strain = 4: at least 16"):
         sweep_from_dict({**base, "axes": {"particles.strain": [4.0]}})
     with pytest.raises(SweepError, match="keep = 'final': must be one of 'summary', 'all'"):
         sweep_from_dict({**base, "keep": "final", "axes": {"model.e": [0.9]}})
-    with pytest.raises(SceneError, match="model.nu0 is required for a particle scene"):
+    with pytest.raises(SceneError, match=r"model\.nu0 is required for a particle scene"):
         sweep_from_dict({**base, "scene": {"model": {"e": 0.9}}, "axes": {"model.e": [0.9]}})
 
 
