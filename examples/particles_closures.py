@@ -32,7 +32,7 @@ from matplotlib.ticker import FixedLocator, FormatStrFormatter, NullFormatter
 
 from coefficients.closure import TRANSPORTS, Closure
 from coefficients.radial import RADIAL_DISTRIBUTIONS
-from granular_tdgl.grains.point import QUANTITIES
+from granular_tdgl.grains.point import QUANTITIES, number
 from granular_tdgl.grains.tables import comparison
 from granular_tdgl.sweep_schema import Sweep, load_sweep
 from particles import predict
@@ -102,7 +102,7 @@ def markdown(table: pd.DataFrame, spec: Sweep, command: str) -> str:
         "",
         f"`{command}` on {platform.machine()}, python {platform.python_version()}: {seeds} "
         f"seed(s) per point, N = {base.particles} frictionless Hookean disks (stiffness "
-        f"{_short(base.stiffness)}), strain {base.strain:g}, units m γ̇² d²; ± is the standard "
+        f"{number(base.stiffness)}), strain {base.strain:g}, units m γ̇² d²; ± is the standard "
         "error of the seeds' mean; 'scatter' is the seeds' spread of T over the error one run "
         f"claims (about 1 if the error bars are honest). {len(table)} runs, "
         f"{wall.sum() / 3600:.2g} h of one worker ({wall.min():.0f}–{wall.max():.0f} s a run, "
@@ -166,19 +166,13 @@ CONTACT_TICKS = (1, 1.5, 2, 3, 5, 7, 10, 15, 20)
 """The labelled values of g(d⁺) on its logarithmic axis."""
 
 
-def _short(value: float) -> str:
-    """``1e5`` for 100000.0 (a power of ten above 1000), else as ``%g`` gives it."""
-    exponent = math.log10(value)
-    return f"1e{exponent:.0f}" if value > 1e3 and exponent.is_integer() else f"{value:g}"
-
-
 def _model(spec: Sweep, data: pd.DataFrame) -> str:
     """The parameter point and the model, for the titles."""
     base, seeds = spec.base, len(spec.axes["initial.seed"])
     e, nu = sorted(data["e"].unique()), sorted(data["nu0"].unique())
     return (
         f"frictionless inelastic disks in uniform shear (LAMMPS, Hookean contacts, "
-        f"k_n·d²/T_s = {_short(base.stiffness)}, Lees–Edwards), N = {base.particles}, strain "
+        f"k_n·d²/T_s = {number(base.stiffness)}, Lees–Edwards), N = {base.particles}, strain "
         f"{base.strain:g}, {seeds} seeds a point; e = {e[0]:g}–{e[-1]:g}, "
         f"ν0 = {nu[0]:g}–{nu[-1]:g}"
     )

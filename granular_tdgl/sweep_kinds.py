@@ -53,6 +53,8 @@ class PointKind:
             (:class:`~granular_tdgl.sweep_schema.Sweep`).
         title: the parameter point of the base, the swept keys shown by their range.
         require: refuses, in one line, a sweep whose extra is missing (before it starts).
+        capped: the ``status`` of a run that reached the end of its span rather than a result
+            of its own (drawn as capped in ``sweep.png``; "" for none).
     """
 
     name: str
@@ -69,6 +71,7 @@ class PointKind:
     point_bytes: Callable[[Any], int]
     title: Callable[[Any, dict[str, str]], str]
     require: Callable[[], None]
+    capped: str = ""
 
     @property
     def numeric(self) -> tuple[str, ...]:
@@ -115,6 +118,7 @@ SCENE = PointKind(
     point_bytes=scene_point_bytes,
     title=parameter_point,
     require=_nothing,
+    capped="complete",
 )
 PARTICLES = PointKind(
     name="particles",

@@ -47,6 +47,9 @@ KEYS = {
     "stop.validity": ("validity stop f", "validity stop f (fraction of the base scale; 0: off)"),
     "stop.max_amplitude": ("stop at max|Ā|", "stop at max|Ā| (0: off)"),
     "output.points_per_wavelength": ("points/wavelength", "points per 2π/q_c in the plots"),
+    "particles.count": ("N", "number of disks N"),
+    "particles.strain": ("strain", "total strain γ̇t of a run"),
+    "particles.stiffness": ("k_n·d²/T_s", "contact stiffness k_n·d²/T_s"),
 }
 """Scene keys: (short name for legends, axis label with meaning and units)."""
 
@@ -61,6 +64,15 @@ RESULTS = {
     "xi_coherence": "ξ-coherence mean|⟨Ā⟩_ξ| / mean⟨|Ā|⟩_ξ (1: uniform along ξ)",
     "steps": "accepted solver steps",
     "wall_time": "wall time of a point (s)",
+    "temperature": "granular temperature T/(m γ̇² d²)",
+    "temperature_err": "standard error of T/(m γ̇² d²)",
+    "pressure": "pressure p/(m γ̇²) (d = 1)",
+    "pressure_err": "standard error of p/(m γ̇²)",
+    "shear_stress": "shear stress −P_xy/(m γ̇²) (d = 1)",
+    "shear_stress_err": "standard error of −P_xy/(m γ̇²)",
+    "g_contact": "pair correlation at contact g(d⁺)",
+    "g_contact_err": "standard error of g(d⁺)",
+    "start_strain": "strain γ̇t where the stationary part begins",
 }
 """Result columns: axis label with meaning and units."""
 
@@ -111,7 +123,9 @@ def plot_table(table: Any, sweep: Sweep, path: Path) -> Path | None:
     curves = []
     for label, group in groups:
         stats = group.groupby(x)[y].agg(["mean", "min", "max"]).sort_index()
-        capped = group[group["status"] == "complete"][x].unique() if "status" in group else []
+        capped = (
+            group[group["status"] == sweep.kind.capped][x].unique() if "status" in group else []
+        )
         name = ", ".join(
             _setting(k, v) for k, v in zip(families, np.atleast_1d(label), strict=True)
         )

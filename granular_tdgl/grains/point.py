@@ -196,15 +196,21 @@ def point_bytes(spec: Any) -> int:
     return ROW_BYTES + 8192 + BLOCK_BYTES * math.ceil(max(strains) / BLOCK_STRAIN)
 
 
+def number(value: float) -> str:
+    """``1e5`` for 100000.0 (a power of ten above 1000), else as ``%g`` writes it."""
+    exponent = math.log10(value) if value > 0 else 0.0
+    return f"1e{exponent:.0f}" if value > 1e3 and exponent.is_integer() else f"{value:g}"
+
+
 def title(scene: ParticleScene, swept: dict[str, str]) -> str:
     """The model and its parameter point in one line; a swept key shown by its range."""
 
     def show(key: str, value: float) -> str:
-        return swept.get(key, f"{value:g}")
+        return swept.get(key, number(value))
 
     return (
         "frictionless inelastic disks in uniform shear (LAMMPS, Hookean contacts, "
-        f"k_n d²/T_s = {show('particles.stiffness', scene.stiffness)}, Lees–Edwards): "
+        f"k_n·d²/T_s = {show('particles.stiffness', scene.stiffness)}, Lees–Edwards): "
         f"e = {show('model.e', scene.e)}, ν0 = {show('model.nu0', scene.nu0)}, "
         f"N = {show('particles.count', scene.particles)}, strain "
         f"{show('particles.strain', scene.strain)}"

@@ -187,6 +187,41 @@ def _sweep_example(module: ModuleType, out: Path) -> None:
     module.main(out, out / "sweep_layering_nu0.png")
 
 
+PARTICLE_SWEEP = """
+kind = "particles"
+[scene]
+model = { e = 0.9, nu0 = 0.3 }
+particles = { count = 64, strain = 16.0 }
+[axes]
+"model.e" = [0.9, 0.7]
+"model.nu0" = [0.1, 0.6]
+"initial.seed" = [0, 1]
+"""
+
+
+def _particles_closures(module: ModuleType, out: Path) -> None:
+    """examples/particles_closures.py on a small particle sweep run in this process, and the
+    sweep's own plot of it."""
+    import json
+
+    from granular_tdgl import sweep_table
+    from granular_tdgl.sweep_plot import plot_table
+    from granular_tdgl.sweep_schema import load_sweep
+
+    path = out / "grains.toml"
+    path.write_text(PARTICLE_SWEEP)
+    spec, table = load_sweep(path), out / "s" / sweep_table.FILENAME
+    table.parent.mkdir()
+    (table.parent / "sweep.json").write_text(json.dumps({"identity": spec.identity}))
+    for point in spec.points():
+        results = spec.kind.task(spec.scene_data(point), "summary", str(out / "p"))
+        row = {"index": point.index, **point.values, **results}
+        sweep_table.append(table, sweep_table.columns(spec), row)
+    plot_table(sweep_table.finish(table), spec, out / "sweep.png")
+    module.main([str(table.parent), "--sweep", str(path), "--out", str(out / "t.md"),
+                 "--figures", str(out)])  # fmt: skip
+
+
 PAPER_POINT = ("e = 0.99", "ν0 = 0.4", "ε = 0.01", "paper's")
 EXAMPLE_CASES = [
     Case(f"examples/{name}.py", _example(name, draw), (file,), title)
@@ -220,6 +255,11 @@ EXAMPLE_CASES = [
          "sweep_layering_nu0.png", ("e = 0.99", "ν0 = swept", "paper's coefficients")),
     )
 ]  # fmt: skip
+EXAMPLE_CASES.append(
+    Case("examples/particles_closures.py", _example("particles_closures", _particles_closures),
+         ("particles_temperature.png", "particles_contact.png", "sweep.png"),
+         ("frictionless inelastic disks", "LAMMPS", "N = 64", "strain 16"))
+)  # fmt: skip
 """The figures of examples/*.py, from the data functions the scripts use (quick mode)."""
 
 CASES = [
