@@ -13,7 +13,8 @@ docs/particles_closures_generated.md): the grains' T, p, −P_xy and g(d⁺) and
 prediction / grains of T, and the nearest closure; and two figures (default docs/figures/):
 ``particles_temperature.png``, T/(m γ̇² d²) against ν0, a panel per e, the grains beside
 every closure's curve (each g × each transport, :func:`particles.predict`), and
-``particles_contact.png``, g(d⁺) against ν0 beside the g closures. A figure's error bar is the
+``particles_contact.png``, g(d⁺) against ν0 beside the g closures, and ``particles_ratio.png``,
+each closure's T over the grains' (the verdict). A figure's error bar is the
 larger of the seeds' standard error and the blocking one (:func:`grains`).
 """
 
@@ -218,6 +219,38 @@ def plot_temperature(data: pd.DataFrame, spec: Sweep, path: Path) -> Path:
     return figures.save(fig, path)
 
 
+def plot_ratio(data: pd.DataFrame, spec: Sweep, path: Path) -> Path:
+    """Each closure's T over the grains' at every uniform point, a panel per e: the verdict."""
+    values = sorted(data["e"].unique(), reverse=True)
+    fig = figures.new_figure(10.0, 6.4)
+    layout = (
+        [["0", "1", "2"], ["3", "4", "."]] if len(values) > 3 else [list("012")[: len(values)]]
+    )
+    panels = fig.subplot_mosaic(layout, sharex=True, sharey=True)
+    for k, e in enumerate(values):
+        ax = panels[str(k)]
+        rows = data[(data["e"] == e) & data["uniform"]]
+        for g in RADIAL_DISTRIBUTIONS:
+            for transport in TRANSPORTS:
+                closure = Closure(g=g, transport=transport)
+                part = rows[rows["nu0"] < closure.nu_max]
+                t = np.array([predict(closure, e, v).temperature for v in part["nu0"]])
+                ratio = t / part["temperature"].to_numpy()
+                error = ratio * part["temperature_err"].to_numpy() / part["temperature"].to_numpy()
+                ax.errorbar(part["nu0"], ratio, yerr=error, fmt="o" + TRANSPORT_LINES[transport],
+                            ms=3, lw=1.0, capsize=2, color=G_COLOURS[g],
+                            label=f"g: {g}, transport: {TRANSPORT_NAMES[transport]}")  # fmt: skip
+        ax.axhline(1.0, color="0.4", lw=0.8)
+        ax.plot([], [], " ", label=f"{ERROR_BAR} of the grains' T")
+        ax.set_title(f"e = {e:g}", fontsize=9)
+        ax.set_xlabel("area fraction ν0")
+        ax.set_ylabel("T predicted / T of the grains")
+    fig.legend(*panels["0"].get_legend_handles_labels(), loc="outside lower center", ncols=2,
+               fontsize=7)  # fmt: skip
+    figures.title(fig, "each closure's temperature over the grains'", _model(spec, data))
+    return figures.save(fig, path)
+
+
 def plot_contact(data: pd.DataFrame, spec: Sweep, path: Path) -> Path:
     """g(d⁺) against ν0: the grains at each e and the g closures (which do not depend on e)."""
     fig = figures.new_figure(7.0, 5.6)
@@ -262,6 +295,7 @@ def main(argv: list[str] | None = None) -> Any:
     data = grains(table, spec)
     plot_temperature(data, spec, args.figures / "particles_temperature.png")
     plot_contact(data, spec, args.figures / "particles_contact.png")
+    plot_ratio(data, spec, args.figures / "particles_ratio.png")
     return args.out
 
 

@@ -257,7 +257,8 @@ EXAMPLE_CASES = [
 ]  # fmt: skip
 EXAMPLE_CASES.append(
     Case("examples/particles_closures.py", _example("particles_closures", _particles_closures),
-         ("particles_temperature.png", "particles_contact.png", "sweep.png"),
+         ("particles_temperature.png", "particles_contact.png", "particles_ratio.png",
+          "sweep.png"),
          ("frictionless inelastic disks", "LAMMPS", "N = 64", "strain 16"))
 )  # fmt: skip
 """The figures of examples/*.py, from the data functions the scripts use (quick mode)."""
