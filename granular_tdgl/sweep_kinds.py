@@ -27,7 +27,7 @@ from . import sweep_point
 from .grains import point as particle_point
 from .scene import check_value, current, load_scene, parameter_point, scene_from_dict
 
-TEXT = ("status", "stop", "error", "worker", "verdict", "uniform")
+TEXT = ("status", "stop", "error", "worker", "verdict", "uniform", "converged")
 """Result columns that are not numbers (never plotted)."""
 
 
