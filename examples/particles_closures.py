@@ -195,7 +195,7 @@ def plot_temperature(data: pd.DataFrame, spec: Sweep, path: Path) -> Path:
     layout = (
         [["0", "1", "2"], ["3", "4", "."]] if len(values) > 3 else [list("012")[: len(values)]]
     )
-    panels = fig.subplot_mosaic(layout, sharex=True)
+    panels = fig.subplot_mosaic(layout)
     nu = np.linspace(0.8 * data["nu0"].min(), 0.72, 91)
     for k, e in enumerate(values):
         ax = panels[str(k)]
@@ -226,7 +226,7 @@ def plot_ratio(data: pd.DataFrame, spec: Sweep, path: Path) -> Path:
     layout = (
         [["0", "1", "2"], ["3", "4", "."]] if len(values) > 3 else [list("012")[: len(values)]]
     )
-    panels = fig.subplot_mosaic(layout, sharex=True, sharey=True)
+    panels = fig.subplot_mosaic(layout)
     for k, e in enumerate(values):
         ax = panels[str(k)]
         rows = data[(data["e"] == e) & data["uniform"]]
