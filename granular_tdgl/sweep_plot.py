@@ -20,8 +20,7 @@ import pandas as pd
 
 from tdgl.analysis import figures
 
-from .scene import parameter_point
-from .sweep_schema import SEED_KEY, Sweep
+from .sweep_schema import Sweep
 
 KEYS = {
     "model.nu0": ("ν0", "area fraction ν0"),
@@ -48,6 +47,9 @@ KEYS = {
     "stop.validity": ("validity stop f", "validity stop f (fraction of the base scale; 0: off)"),
     "stop.max_amplitude": ("stop at max|Ā|", "stop at max|Ā| (0: off)"),
     "output.points_per_wavelength": ("points/wavelength", "points per 2π/q_c in the plots"),
+    "particles.count": ("N", "number of disks N"),
+    "particles.strain": ("strain", "total strain γ̇t of a run"),
+    "particles.stiffness": ("k_n·d²/T_s", "contact stiffness k_n·d²/T_s"),
 }
 """Scene keys: (short name for legends, axis label with meaning and units)."""
 
@@ -62,6 +64,15 @@ RESULTS = {
     "xi_coherence": "ξ-coherence mean|⟨Ā⟩_ξ| / mean⟨|Ā|⟩_ξ (1: uniform along ξ)",
     "steps": "accepted solver steps",
     "wall_time": "wall time of a point (s)",
+    "temperature": "granular temperature T/(m γ̇² d²)",
+    "temperature_err": "standard error of T/(m γ̇² d²)",
+    "pressure": "pressure p/(m γ̇²) (d = 1)",
+    "pressure_err": "standard error of p/(m γ̇²)",
+    "shear_stress": "shear stress −P_xy/(m γ̇²) (d = 1)",
+    "shear_stress_err": "standard error of −P_xy/(m γ̇²)",
+    "g_contact": "pair correlation at contact g(d⁺)",
+    "g_contact_err": "standard error of g(d⁺)",
+    "start_strain": "strain γ̇t where the stationary part begins",
 }
 """Result columns: axis label with meaning and units."""
 
@@ -100,7 +111,7 @@ def plot_table(table: Any, sweep: Sweep, path: Path) -> Path | None:
     """Draw ``sweep.plot`` against the first non-seed axis; return the file (None if the
     table has no such numeric column or no finite value to draw)."""
     y = sweep.plot
-    axes = [k for k in sweep.axes if k != SEED_KEY] or list(sweep.axes)
+    axes = [k for k in sweep.axes if k != sweep.seed_key] or list(sweep.axes)
     x, families = axes[0], axes[1:]
     numeric = pd.api.types.is_numeric_dtype
     if y not in table or not numeric(table[y]) or not numeric(table[x]):
@@ -112,7 +123,9 @@ def plot_table(table: Any, sweep: Sweep, path: Path) -> Path | None:
     curves = []
     for label, group in groups:
         stats = group.groupby(x)[y].agg(["mean", "min", "max"]).sort_index()
-        capped = group[group["status"] == "complete"][x].unique() if "status" in group else []
+        capped = (
+            group[group["status"] == sweep.kind.capped][x].unique() if "status" in group else []
+        )
         name = ", ".join(
             _setting(k, v) for k, v in zip(families, np.atleast_1d(label), strict=True)
         )
@@ -121,7 +134,7 @@ def plot_table(table: Any, sweep: Sweep, path: Path) -> Path | None:
     fig = figures.new_figure(8.0, 7.0 if deviations else 4.8)
     panels = fig.subplots(2 if deviations else 1, 1, sharex=True, squeeze=False)[:, 0]
     ax = panels[0]
-    spread = SEED_KEY in sweep.axes and len(sweep.axes[SEED_KEY]) > 1
+    spread = sweep.seed_key in sweep.axes and len(sweep.axes[sweep.seed_key]) > 1
     for k, (name, stats, capped) in enumerate(curves):
         marker, line = _STYLES[k % len(_STYLES)]
         (drawn,) = ax.plot(stats.index, stats["mean"], marker + line, ms=4, label=name)
@@ -150,7 +163,7 @@ def plot_table(table: Any, sweep: Sweep, path: Path) -> Path | None:
         ax.legend(fontsize=7, loc="best")
     swept = {k: _swept(v) for k, v in sweep.axes.items()}
     others = [f"{_short(k)} = {v}" for k, v in swept.items() if not k.startswith("model.")]
-    point = parameter_point(sweep.base, swept)
+    point = sweep.kind.title(sweep.base, swept)
     figures.title(
         fig,
         f"sweep {sweep.name!r}, {len(table)} runs: {what} against {_short(x)}",
