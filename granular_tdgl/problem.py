@@ -21,7 +21,7 @@ import pde
 from tdgl.core.errors import IllPosedError
 from tdgl.core.hybrid import HybridTDGL
 from tdgl.core.layering import LayeringTDGL
-from tdgl.core.stepping import SCHEMES
+from tdgl.core.stepping import scheme_arrays
 from tdgl.core.wellposedness import plan_hybrid
 
 from .reconstruct import Carrier, refinement
@@ -128,7 +128,7 @@ def resource_estimate(scene: TDGLScene, carrier: Carrier | None) -> Estimate:
         factor = refinement(points[-1], zeta_length, carrier.q_c,
                             scene.output.points_per_wavelength)  # fmt: skip
         refined = float(math.prod(points)) * factor
-    arrays = SCHEMES[scene.solver.scheme].arrays
+    arrays = scheme_arrays(scene.solver.scheme)
     return estimate(points, frames, refined, plots=scene.output.plots, scheme_arrays=arrays)
 
 

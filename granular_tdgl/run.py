@@ -96,6 +96,8 @@ class RunResult(JobResult):
 
     Args:
         arithmetic: which arithmetic the solver stepped in (real or complex FFTs, and why).
+        scheme: the scheme that ran (the name ``solver.scheme = "auto"`` chose).
+        scheme_choice: what ``auto`` chose and why (empty for a scheme given by name).
 
     ``status = "stopped"`` means the stop amplitude or a blow-up ended it (``stop`` says
     which); ``breakdown`` holds τ, max|Ā| and the relative perturbations where it stopped at
@@ -105,6 +107,8 @@ class RunResult(JobResult):
 
     problem: Problem
     arithmetic: str = ""
+    scheme: str = ""
+    scheme_choice: str = ""
 
     def summary_lines(self) -> list[str]:
         return _summary_lines(self)
@@ -214,6 +218,8 @@ def _segment(
             raise RuntimeError(msg)
         result.steps += steps
         result.arithmetic = str(info["solver"].get("arithmetic", result.arithmetic))
+        result.scheme = str(info["solver"].get("scheme", result.scheme))
+        result.scheme_choice = str(info["solver"].get("scheme_choice", result.scheme_choice))
         dt_next = float(info["solver"]["dt_next"])
         skipped = info["solver"]["skipped"]
     for item in skipped:
@@ -317,12 +323,14 @@ def _summary_lines(result: RunResult) -> list[str]:
         computed_line(
             result,
             p.t_start,
-            f"{result.steps} {scene.solver.scheme.upper()} steps (tolerance "
+            f"{result.steps} {(result.scheme or scene.solver.scheme).upper()} steps (tolerance "
             f"{scene.solver.tolerance:g}, embedded error estimate, "
             f"{result.arithmetic or 'complex'} arithmetic), frames every "
             f"Δτ = {scene.time.interval:g}",
         )
     )
+    if result.scheme_choice:
+        lines.append(f"  scheme {result.scheme_choice}")
     lines.append(status_line(result))
     if result.breakdown is not None:
         b = result.breakdown

@@ -48,16 +48,18 @@ class TDGLSolver(Solver):
         symbols: "spectral" or "stencil".
         amplitude_bound: max|Ā| at which the run is stopped as a blow-up.
         hybrid_tol: bound for dropping the ξ-terms (default 0.1·tolerance).
-        scheme: the scheme, one of :data:`tdgl.core.stepping.SCHEMES`: "etdrk4" (the
-            default), "etd35" (fifth order), "dop853" (explicit eighth order on the same
-            Fourier system: a check of a run by an independent integrator) or "lawson8"
-            (DOP853 with the integrating factor, for mildly stiff problems).
+        scheme: "auto" (the default: ETDRK4 or Lawson8, chosen per problem before the first
+            step, :mod:`tdgl.core.stepping.choice`) or one of
+            :data:`tdgl.core.stepping.SCHEMES`: "etdrk4", "etd35" (fifth order), "dop853"
+            (explicit eighth order on the same Fourier system: a check of a run by an
+            independent integrator) or "lawson8" (DOP853 with the integrating factor, for
+            mildly stiff problems).
     """
 
     symbols: str = "spectral"
     amplitude_bound: float = 1e6
     hybrid_tol: float | None = None
-    scheme: str = "etdrk4"
+    scheme: str = "auto"
 
 
 @dataclass(frozen=True)

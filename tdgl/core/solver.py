@@ -3,13 +3,15 @@
 ``eq.solve(state, t_range=T, solver="spectral", tolerance=1e-8)`` works like py-pde's own
 solvers: py-pde's controller drives the stepper between tracker interrupts, so trackers and
 storage behave as usual. The stepper advances the Fourier-space system of the equation with a
-registered scheme (``scheme``, :mod:`tdgl.core.stepping`; "etdrk4" by default) under the one
-step-size controller, and updates ``state.data`` in place. What the run did is counted in
-:attr:`SpectralSolver.statistics` (typed) and copied into ``solver.info`` (py-pde's
-dictionary, with what was skipped); ``info["dt_next"]`` is the step the controller would try
-next, so a run cut into segments continues with it (pass it as ``dt`` together with
-``adaptive=True``) and takes the steps of one call over the span. Constant d1, d2 (sampled
-over the span) are folded into the constant operator once.
+registered scheme (``scheme``, :mod:`tdgl.core.stepping`; by default "auto": ETDRK4 or
+Lawson8, chosen per problem before the first step, :mod:`tdgl.core.stepping.choice`, and
+said in ``info["scheme_choice"]``) under the one step-size controller, and updates
+``state.data`` in place. What the run did is counted in :attr:`SpectralSolver.statistics`
+(typed) and copied into ``solver.info`` (py-pde's dictionary, with what was skipped);
+``info["dt_next"]`` is the step the controller would try next, so a run cut into segments
+continues with it (pass it as ``dt`` together with ``adaptive=True``) and takes the steps of
+one call over the span. Constant d1, d2 (sampled over the span) are folded into the constant
+operator once.
 
 The old spellings work with a notice (:func:`foundation.renames.renamed`): the solver name
 "etdrk4" (:class:`ETDRK4Name`, the same solver) and the keyword ``method=``.
@@ -30,9 +32,10 @@ from foundation.renames import renamed
 from . import operators, transforms
 from .errors import AmplitudeStop, BlowUpError, IllPosedError
 from .spectral import SpectralProblem, constant_hybrid_coefficients, real_coefficients
-from .stepping import DEFAULT, Controller, StepControl, StepStatistics
+from .stepping import AUTO, DEFAULT, Controller, StepControl, StepStatistics
 from .stepping import scheme as scheme_class
 from .stepping.causes import BlowUpCause
+from .stepping.choice import choose
 from .timespan import check_t_range
 from .wellposedness import HybridPlan, plan_hybrid
 
@@ -96,12 +99,15 @@ class SpectralSolver(SolverBase):
             arithmetic: "auto" steps in real arithmetic (real FFTs, an exactly real result)
                 when every coefficient and the state are real, else complex; "complex"
                 always uses complex FFTs. ``info["arithmetic"]`` says which ran.
-            scheme: the scheme, a name of :data:`tdgl.core.stepping.SCHEMES`: "etdrk4"
-                (Cox–Matthews, the default), "etd35" (Whalen–Brio–Moloney, fifth order),
-                "dop853" (explicit, adaptive only: an independent integrator of the same
-                system) or "lawson8" (DOP853 with the integrating factor: the fastest where
-                L is mildly stiff); docs/benchmarks.md says where each is faster.
-                ``info["method"]`` says which ran.
+            scheme: "auto" (the default: ETDRK4 or Lawson8, chosen from the operator's
+                stiffness, the tolerance and the grid before the first step,
+                :mod:`tdgl.core.stepping.choice`; ``info["scheme_choice"]`` says which and
+                why, ``info["scheme"]`` is the name that ran) or a name of
+                :data:`tdgl.core.stepping.SCHEMES`: "etdrk4" (Cox–Matthews), "etd35"
+                (Whalen–Brio–Moloney, fifth order), "dop853" (explicit, adaptive only: an
+                independent integrator of the same system) or "lawson8" (DOP853 with the
+                integrating factor: the fastest where L is mildly stiff); docs/benchmarks.md
+                says where each is faster. ``info["method"]`` says which ran.
             method: the old spelling of ``scheme`` (a notice; it wins when given).
             fft_workers: threads of the FFTs (1: single-threaded, like py-pde's numba
                 solvers; 2 on a two-core machine: docs/benchmarks.md).
@@ -129,7 +135,8 @@ class SpectralSolver(SolverBase):
         if arithmetic not in ARITHMETIC:
             msg = f"arithmetic must be one of {ARITHMETIC}, got {arithmetic!r}"
             raise ValueError(msg)
-        self.scheme = scheme_class(scheme)
+        self.scheme = None if scheme == AUTO else scheme_class(scheme)
+        """the scheme class (None for "auto" until the first step chooses it)"""
         self.arithmetic = arithmetic
         self.scheme_name = scheme
         self.fft_workers = transforms.check_workers(fft_workers)
@@ -173,11 +180,13 @@ class SpectralSolver(SolverBase):
             stochastic=False,
             backend=f"{transforms.backend_name()} FFTs + numba kernels",
             symbols=self.symbols,
-            method=self.scheme.description,
+            method="auto (chosen at the first step)"
+            if self.scheme is None
+            else self.scheme.description,
             tolerance=self.control.tolerance,
             **self.statistics.as_info(),
         )
-        if self.scheme.adaptive_only and not adaptive:
+        if self.scheme is not None and self.scheme.adaptive_only and not adaptive:
             msg = f"scheme {self.scheme_name!r} is adaptive only: got a fixed step dt = {dt!r}"
             raise ValueError(msg)
         if eq.quintic == 0:
@@ -247,8 +256,9 @@ class _Runner:
         return self.real_coefficients
 
     def _controller(
-        self, plan: HybridPlan, reduced: bool, real: bool, t_start: float, t_end: float
-    ) -> tuple[Controller, BlowUpCause]:
+        self, plan: HybridPlan, reduced: bool, real: bool, u: np.ndarray, t_start: float,
+        t_end: float,
+    ) -> tuple[Controller, BlowUpCause]:  # fmt: skip
         """The controller of a (reduced or full, real or complex) state, of the ``scheme``."""
         solver = self.solver
         shape = self.grid.shape[-1:] if reduced else self.grid.shape
@@ -272,7 +282,17 @@ class _Runner:
             )
         stats = solver.statistics
         cause = BlowUpCause(solver.pde, problem, drop)
-        stepper = solver.scheme(problem, solver.control, stats, drop)
+        scheme = solver.scheme
+        if scheme is None:
+            choice = choose(
+                problem, solver.pde, u, t_start, drop, solver.control.tolerance,
+                real_coefficients(solver.pde, plan_span(solver, t_start, t_end), drop),
+                solver.control.adaptive,
+            )  # fmt: skip
+            scheme = scheme_class(choice.scheme)
+            solver.info["scheme_choice"] = f"auto: {choice.reason}"
+            solver.info["method"] = scheme.description
+        stepper = scheme(problem, solver.control, stats, drop)
         return Controller(stepper, solver.control, stats, cause), cause
 
     def step(self, state: ScalarField, t_start: float, t_end: float) -> float:
@@ -282,15 +302,17 @@ class _Runner:
         reduced = data.ndim == 2 and bool(np.all(data == data[:1]))
         real = self._real_coefficients(plan, t_start, t_end) and not np.any(data.imag)
         key = (reduced, real)
+        u = data[0] if reduced else data
         if key not in self.controllers:
-            self.controllers[key] = self._controller(plan, reduced, real, t_start, t_end)
+            self.controllers[key] = self._controller(plan, reduced, real, u, t_start, t_end)
         controller, cause = self.controllers[key]
+        solver.info["method"] = controller.scheme.description
+        solver.info["scheme"] = controller.scheme.name
         solver.info["arithmetic"] = (
             "real (real coefficients and state: real-to-complex FFTs, Im A = 0 exactly)"
             if real
             else "complex"
         )
-        u = data[0] if reduced else data
         if real:
             u = np.ascontiguousarray(u.real)
         cause.started(t_start)

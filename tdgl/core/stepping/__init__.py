@@ -8,10 +8,11 @@ importing this package registers every scheme in :data:`foundation.stepper.STEPP
 :data:`SCHEMES`, :class:`StepControl`, :class:`StepStatistics`) → ``controller`` (the one
 accept/reject/grow rule, step rounding, bounds, ``max_steps``, collapse) → ``exponential``
 (the step-mean operator, the φ-weight cache and spare arrays of the exponential schemes) →
-the schemes, registered by name on import: ``etdrk4`` (Cox–Matthews ETDRK4, the default),
-``etd35`` (Whalen–Brio–Moloney ETD(3,5)), ``dop853`` (explicit Dormand–Prince 8(5,3)),
-``lawson8`` (Dormand–Prince 8(5,3) with the integrating factor, for mildly stiff problems);
-``causes`` names what a blow-up is blamed on.
+the schemes, registered by name on import: ``etdrk4`` (Cox–Matthews ETDRK4), ``etd35``
+(Whalen–Brio–Moloney ETD(3,5)), ``dop853`` (explicit Dormand–Prince 8(5,3)), ``lawson8``
+(Dormand–Prince 8(5,3) with the integrating factor, for mildly stiff problems); ``choice``
+(``scheme="auto"``, the default: ETDRK4 or Lawson8 chosen per problem before the first
+step); ``causes`` names what a blow-up is blamed on.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from foundation.stepper import register
 
 from ..spectral import SpectralProblem
 from . import dop853, etd35, etdrk4, lawson  # noqa: F401  (register the schemes)
+from .choice import AUTO, Choice, scheme_arrays
 from .contract import (
     DEFAULT,
     SCHEMES,
@@ -53,8 +55,10 @@ def integrator(
 
 
 __all__ = [
+    "AUTO",
     "DEFAULT",
     "SCHEMES",
+    "Choice",
     "Controller",
     "Scheme",
     "StepControl",
@@ -62,5 +66,6 @@ __all__ = [
     "Trial",
     "integrator",
     "scheme",
+    "scheme_arrays",
     "scheme_names",
 ]

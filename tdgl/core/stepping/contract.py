@@ -137,8 +137,9 @@ class Trial(NamedTuple):
 
 SCHEMES: dict[str, type[Scheme]] = {}
 """The registered schemes by name (filled by importing :mod:`tdgl.core.stepping`)."""
-DEFAULT = "etdrk4"
-"""The default scheme (chosen by the benchmarks, docs/benchmarks.md)."""
+DEFAULT = "auto"
+"""The default ``scheme``: chosen per problem before the first step
+(:mod:`tdgl.core.stepping.choice`); every other value is a name of :data:`SCHEMES`."""
 
 
 class Scheme:
@@ -203,8 +204,9 @@ class Scheme:
 
 
 def scheme_names() -> tuple[str, ...]:
-    """The registered scheme names, the default first, then alphabetical."""
-    return (DEFAULT, *sorted(n for n in SCHEMES if n != DEFAULT))
+    """The values of ``scheme``: the default ("auto") first, then the registered names
+    alphabetical."""
+    return (DEFAULT, *sorted(SCHEMES))
 
 
 def scheme(name: str) -> type[Scheme]:

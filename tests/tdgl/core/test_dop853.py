@@ -127,7 +127,7 @@ def test_stop_amplitude_ends_with_the_state_beyond_it():
 def test_bad_scheme_and_fixed_steps_are_refused():
     eq = tdgl.LayeringTDGL(1.0, 0.1, -1.0)
     names = scheme_names()
-    assert names[:2] == ("etdrk4", "dop853")
+    assert names[:2] == ("auto", "dop853")
     with pytest.raises(ValueError, match=re.escape(f"scheme must be one of {names}, got 'rk4'")):
         tdgl.solve(eq, uniform_1d(0.1), 1.0, scheme="rk4")
     with pytest.raises(ValueError, match="scheme 'dop853' is adaptive only: got a fixed step"):

@@ -20,7 +20,7 @@ def test_constant_hybrid_terms_are_a_constant_operator():
     a0, t_end = 0.2 + 0.1j, 2.0
     state = pde.ScalarField(grid, a0 * np.exp(1j * (kx * x + kz * z)), dtype=complex)
     eq = tdgl.HybridTDGL(sigma, d, beta, d1=lambda t: d1, d2=lambda t: d2 + 0 * np.asarray(t))
-    result, info = tdgl.solve(eq, state, t_end, tolerance=1e-12, ret_info=True)
+    result, info = tdgl.solve(eq, state, t_end, tolerance=1e-12, scheme="etdrk4", ret_info=True)
     amplitude = cubic_exact(sigma - d1 * kx**2 - d2 * kx * kz - d * kz**2, beta, a0, t_end)
     np.testing.assert_allclose(result.data, amplitude * np.exp(1j * (kx * x + kz * z)), rtol=1e-9)
     solver_info = info["solver"]

@@ -20,13 +20,13 @@ from granular_tdgl.problem import resource_estimate
 from granular_tdgl.scene import SceneError, default_scene, scene_from_dict
 from tdgl.core import transforms
 from tdgl.core.solver import SpectralSolver
-from tdgl.core.stepping import DEFAULT, SCHEMES, Scheme, scheme_names
+from tdgl.core.stepping import DEFAULT, SCHEMES, Scheme, scheme_arrays, scheme_names
 
 from .test_etdrk4 import _order_problem, cubic_exact, field_1d
 
 
 def test_the_registry_names_every_scheme_once_and_is_what_the_scene_accepts():
-    assert scheme_names() == ("etdrk4", "dop853", "etd35", "lawson8")
+    assert scheme_names() == ("auto", "dop853", "etd35", "etdrk4", "lawson8")
     for name, cls in SCHEMES.items():
         assert cls.name == name and cls.arrays > 0 and cls.estimate_order >= 4
     with pytest.raises(ValueError, match="scheme name 'etdrk4' is registered already"):
@@ -36,16 +36,18 @@ def test_the_registry_names_every_scheme_once_and_is_what_the_scene_accepts():
 
     for name in scheme_names():
         assert scene_from_dict({"solver": {"scheme": name}}).solver.scheme == name
-    with pytest.raises(SceneError, match=r"solver\.scheme = 'rk4' is not one of 'etdrk4', 'dop"):
+    with pytest.raises(SceneError, match=r"solver\.scheme = 'rk4' is not one of 'auto', 'dop"):
         scene_from_dict({"solver": {"scheme": "rk4"}})
 
 
 def test_the_scene_and_the_solver_default_to_the_registrys_default():
-    """One default scheme: the scene's literal and the solver's argument are the registry's."""
-    assert DEFAULT == "etdrk4" and DEFAULT in SCHEMES
+    """One default, "auto": the scene's literal and the solver's argument are the registry's;
+    the scheme is chosen at the first step (None until then)."""
+    assert DEFAULT == "auto" and DEFAULT not in SCHEMES
     assert default_scene().solver.scheme == DEFAULT
     eq = tdgl.LayeringTDGL(1.0, 1.0, -1.0)
-    assert SpectralSolver(eq).scheme is SCHEMES[DEFAULT]
+    assert SpectralSolver(eq).scheme is None
+    assert SpectralSolver(eq, scheme="lawson8").scheme is SCHEMES["lawson8"]
 
 
 def test_the_resource_estimate_counts_the_arrays_the_scheme_states():
@@ -55,7 +57,8 @@ def test_the_resource_estimate_counts_the_arrays_the_scheme_states():
     for name in scheme_names():
         scene = scene_from_dict({"solver": {"scheme": name}})
         need = resource_estimate(scene, None).parts["solver arrays"]
-        assert need == (SCHEMES[name].arrays + 4) * 16 * points
+        assert need == (scheme_arrays(name) + 4) * 16 * points
+    assert scheme_arrays("auto") == max(SCHEMES["etdrk4"].arrays, SCHEMES["lawson8"].arrays)
     # ETDRK4's 16 cached weight sets of six arrays
     assert SCHEMES["etdrk4"].arrays == 6 * 16 + 16
 
