@@ -10,6 +10,7 @@ it is passed to the solver as ``stop_amplitude`` and ends the run as a result
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -107,14 +108,23 @@ def build(scene: TDGLScene, guard: Callable[[Estimate], None] | None = None) -> 
     if eq.has_hybrid_terms:
         _settle_wellposedness(problem)
     if scene.model.kind == "granular":  # what the hydrodynamics says here, beside the paper
-        from coefficients import GranularShear
-
-        from .compare.verdict import point_line
-
         m = scene.model
-        flow = GranularShear(e=m.e, nu0=m.nu0, eps=m.eps, g=m.g, transport=m.transport)
-        notes.append(point_line(flow, carrier.q_c))
+        notes.append(hydro_line(m.e, m.nu0, m.eps, m.g, m.transport, float(carrier.q_c)))
     return problem
+
+
+@functools.lru_cache(maxsize=64)
+def hydro_line(e: float, nu0: float, eps: float, g: str, transport: str, q: float) -> str:
+    """The note of what the hydrodynamics says at this granular point
+    (:func:`granular_tdgl.compare.verdict.point_line`), kept per process: it costs a
+    hydrodynamic reduction (about 60 ms), the same for every point of a sweep over seeds,
+    grids or times."""
+    from coefficients import GranularShear
+
+    from .compare.verdict import point_line
+
+    flow = GranularShear(e=e, nu0=nu0, eps=eps, g=g, transport=transport)
+    return point_line(flow, q)
 
 
 def resource_estimate(scene: TDGLScene, carrier: Carrier | None) -> Estimate:

@@ -3,10 +3,13 @@
 Design (docs/sweeps.md):
 
 * The engine is dask.distributed, nothing home-made: a ``LocalCluster`` (processes, one
-  thread each) by default, or ``Client(address)`` of a running cluster. Each point is one
-  task (:func:`granular_tdgl.sweep_point.run_point`, the ``granular-tdgl run`` code path) with a
-  deterministic key ``tdgl-sweep-<sweep hash>-<index>`` and ``retries``; results are taken
-  with ``as_completed`` and appended to ``DIR/sweep.csv`` as they come.
+  thread each) by default, or ``Client(address)`` of a running cluster. The points are
+  chunked, about four tasks per worker (:func:`chunk_size`), and ``client.map`` makes one
+  task of each chunk (:func:`granular_tdgl.sweep_point.run_points`, the ``granular-tdgl run``
+  code path point after point) with a deterministic key
+  ``tdgl-sweep-<sweep hash>-<first index>-<last index>`` and ``retries``; results are taken
+  with ``as_completed`` and each chunk's rows appended to ``DIR/sweep.csv`` in one write as
+  they come. A chunk that fails every retry is run again point by point.
 * A worker lost mid-point: the scheduler re-runs the task elsewhere (up to
   ``distributed.scheduler.allowed-failures``, set to ``retries`` for a local cluster); the
   row is written once, when the task's result arrives. A task that still fails is an
@@ -45,6 +48,10 @@ POINTS = "points"
 LOGS = "logs"  # dask.distributed's log of a local cluster (granular_tdgl.sweep_logs)
 EXTRA = "sweep"
 CONNECT_TIMEOUT = "10s"  # how long --scheduler tries to reach the scheduler
+TASKS_PER_WORKER = 4
+"""Tasks per worker a sweep's points are chunked into (:func:`chunk_size`)."""
+MAX_CHUNK = 64
+"""The most points of one task."""
 GUARD = (
     'a script must call sweep() under `if __name__ == "__main__":`, since every local worker '
     "process imports the script (docs/sweeps.md)"
@@ -315,6 +322,14 @@ def _run(
             return _submit(spec, out, pending, names, client, progress)
 
 
+def chunk_size(points: int, workers: int) -> int:
+    """Points per Dask task: about :data:`TASKS_PER_WORKER` tasks per worker (the round trip
+    to the scheduler and the table write paid once per task, the load still balanced), at
+    most :data:`MAX_CHUNK`."""
+    tasks = TASKS_PER_WORKER * max(1, workers)
+    return max(1, min(MAX_CHUNK, math.ceil(points / tasks)))
+
+
 def _submit(
     spec: Sweep,
     out: Path,
@@ -323,47 +338,68 @@ def _submit(
     client: Any,
     progress: bool,
 ) -> int:
-    """Submit the points to ``client``, append their rows as they finish; cancel on exit."""
+    """Submit the points to ``client`` in chunks (:func:`chunk_size`, one task each, by
+    ``client.map``), append each chunk's rows as it finishes; a chunk that fails every retry
+    is run again point by point, so that one failing point does not take its chunk's rows
+    with it; cancel on exit."""
     from distributed import as_completed
     from tqdm import tqdm
 
     from . import sweep_table
-    from .sweep_point import run_point
+    from .sweep_point import run_point, run_points
 
     table = out / sweep_table.FILENAME
-    by_key: dict[str, Any] = {}
-    futures = []
+    workers = len(client.scheduler_info().get("workers", {}))
+    size = chunk_size(len(pending), workers)
+    chunks = [pending[i : i + size] for i in range(0, len(pending), size)]
+
+    def directory(point: Any) -> str:
+        return str((out / POINTS / f"{point.index:06d}").resolve())
+
+    by_key: dict[str, list[Any]] = {}
+    futures = client.map(
+        run_points,
+        [[spec.scene_data(p) for p in chunk] for chunk in chunks],
+        [spec.keep] * len(chunks),
+        [[directory(p) for p in chunk] for chunk in chunks],
+        key=[f"tdgl-sweep-{spec.identity}-{c[0].index}-{c[-1].index}" for c in chunks],
+        retries=spec.retries,
+        pure=True,
+    )
+    by_key.update({f.key: chunk for f, chunk in zip(futures, chunks, strict=True)})
     try:
-        for point in pending:
-            key = f"tdgl-sweep-{spec.identity}-{point.index}"
-            directory = str((out / POINTS / f"{point.index:06d}").resolve())
-            future = client.submit(
-                run_point,
-                spec.scene_data(point),
-                spec.keep,
-                directory,
-                key=key,
-                retries=spec.retries,
-                pure=True,
-            )
-            by_key[future.key] = point
-            futures.append(future)
         failed = 0
         bar = tqdm(total=len(pending), unit="point", disable=not progress, desc=spec.name)
         with bar:
-            for future in as_completed(futures):
-                point = by_key[future.key]
+            done = as_completed(futures)
+            for future in done:
+                points = by_key[future.key]
                 try:
                     results = future.result()
+                    results = results if isinstance(results, list) else [results]
                 except Exception as err:  # the task failed every retry, or lost its workers
-                    results = dict.fromkeys(RESULTS, math.nan)
-                    results.update(status="error", stop="", worker="")
-                    results["error"] = f"{type(err).__name__}: {err}"
-                row = {"index": point.index, **point.values, "seed": point.seed, **results}
-                sweep_table.append(table, names, row)
-                failed += row["status"] == "error"
+                    if len(points) > 1:  # again point by point: only the failing one fails
+                        for point in points:
+                            single = client.submit(
+                                run_point, spec.scene_data(point), spec.keep, directory(point),
+                                key=f"tdgl-sweep-{spec.identity}-{point.index}",
+                                retries=spec.retries, pure=True,
+                            )  # fmt: skip
+                            by_key[single.key] = [point]
+                            futures.append(single)
+                            done.add(single)
+                        continue
+                    results = [dict.fromkeys(RESULTS, math.nan)]
+                    results[0].update(status="error", stop="", worker="")
+                    results[0]["error"] = f"{type(err).__name__}: {err}"
+                rows = [
+                    {"index": p.index, **p.values, "seed": p.seed, **r}
+                    for p, r in zip(points, results, strict=True)
+                ]
+                sweep_table.append(table, names, rows)
+                failed += sum(row["status"] == "error" for row in rows)
                 bar.set_postfix(failed=failed)
-                bar.update(1)
+                bar.update(len(rows))
     finally:
         client.cancel(futures)
     return len(pending)

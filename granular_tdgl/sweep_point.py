@@ -4,6 +4,8 @@
 off) and returns the table row. A scene value that is invalid at this point (``SceneError``,
 ``ValueError`` from the run's checks) is a result: an "error" row with the message. Any other
 exception propagates, so that Dask re-runs the task (``retries``) and the engine records it.
+:func:`run_points` runs a chunk of points as one task (the scheduler's round trip is paid
+once per chunk).
 """
 
 from __future__ import annotations
@@ -55,6 +57,15 @@ def run_point(data: dict[str, Any], keep: str, directory: str) -> dict[str, Any]
             shutil.rmtree(scratch, ignore_errors=True)
         row["wall_time"] = time.perf_counter() - begun
     return row
+
+
+def run_points(
+    datas: list[dict[str, Any]], keep: str, directories: list[str]
+) -> list[dict[str, Any]]:
+    """Run a chunk of points one after the other in this process (one Dask task) and return
+    their rows, in order: :func:`run_point` of each (what the points share, such as the
+    hydrodynamic note of their model, is computed once per process)."""
+    return [run_point(d, keep, directory) for d, directory in zip(datas, directories, strict=True)]
 
 
 def _results(

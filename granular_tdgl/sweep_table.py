@@ -1,10 +1,10 @@
 """The sweep table ``DIR/sweep.csv``: one row per point, appended as points finish.
 
 Columns: ``index``, one per axis (named by its dotted key), ``seed`` (unless an axis sets
-it), then :data:`granular_tdgl.sweep_point.RESULTS`. Every row is written and flushed when its
-point finishes, so an interrupted sweep leaves a complete table of what ran; at the end the
-rows are rewritten sorted by index (:func:`finish`), so the file does not depend on the order
-of completion.
+it), then :data:`granular_tdgl.sweep_point.RESULTS`. The rows of a chunk of points are
+written and flushed when the chunk finishes, so an interrupted sweep leaves a complete table
+of what ran; at the end the rows are rewritten sorted by index (:func:`finish`), so the file
+does not depend on the order of completion.
 """
 
 from __future__ import annotations
@@ -35,14 +35,14 @@ def done(path: Path) -> set[int]:
         return {int(row["index"]) for row in csv.DictReader(f) if row.get("index")}
 
 
-def append(path: Path, names: list[str], row: dict[str, Any]) -> None:
-    """Append one row (the header first if the file is new) and flush it to disk."""
+def append(path: Path, names: list[str], rows: list[dict[str, Any]]) -> None:
+    """Append rows (the header first if the file is new) in one write and flush them."""
     new = not path.is_file() or path.stat().st_size == 0
     with path.open("a", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=names)
         if new:
             writer.writeheader()
-        writer.writerow({k: _cell(row.get(k)) for k in names})
+        writer.writerows({k: _cell(row.get(k)) for k in names} for row in rows)
         f.flush()
 
 

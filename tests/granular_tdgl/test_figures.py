@@ -183,7 +183,7 @@ def _sweep_example(module: ModuleType, out: Path) -> None:
     for point in spec.points():
         if point.values["model.nu0"] == 0.6 and point.values["initial.seed"] < 2:
             results = run_point(spec.scene_data(point), "summary", str(out / "p"))
-            sweep_table.append(out / sweep_table.FILENAME, names, {**point.values, **results})
+            sweep_table.append(out / sweep_table.FILENAME, names, [{**point.values, **results}])
     module.main(out, out / "sweep_layering_nu0.png")
 
 

@@ -68,7 +68,7 @@ def test_the_example_figure_is_drawn_from_a_table(tmp_path: Path) -> None:
         if point.values["model.nu0"] in (0.56, 0.6) and point.values["initial.seed"] < 2:
             results = run_point(spec.scene_data(point), "summary", str(tmp_path / "p"))
             row = {"index": point.index, **point.values, **results}
-            sweep_table.append(tmp_path / sweep_table.FILENAME, names, row)
+            sweep_table.append(tmp_path / sweep_table.FILENAME, names, [row])
     example().main(tmp_path, tmp_path / "figure.png")
     assert (tmp_path / "figure.png").stat().st_size > 10_000
     # as a script with DIR only, from another working directory: the figure goes into DIR
