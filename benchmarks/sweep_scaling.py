@@ -5,30 +5,39 @@ For a 1D (layering) and a 2D (hybrid) sweep of seeds, this measures:
 * ``alone``: the points run one after the other with :func:`granular_tdgl.run.run` in this
   process, kernels already compiled (the run time alone);
 * ``start``: starting and closing an empty ``LocalCluster`` of that many workers;
-* for 1 and 2 workers: the sweep's wall time from the call to the table (cluster start-up
-  included), its throughput in points per second with and without ``start``, and the
-  per-point overhead ``(workers × (wall − start) − alone) / points`` (scheduling, the
-  worker's imports, the kernels loaded from the numba cache, the table);
+* for 1 and 2 workers (the points chunked, :func:`granular_tdgl.sweep.chunk_size`), and 2
+  workers with one point per task (the engine without chunks), side by side: the sweep's
+  wall time from the call to the table (cluster start-up included), its throughput in
+  points per second with and without ``start``, and the per-point overhead
+  ``(workers × (wall − start) − alone) / points`` (scheduling, the worker's imports, the
+  kernels loaded from the numba cache, the table);
 * ``first``: a fresh worker's first point minus the median point (imports, numba kernels
   loaded from the on-disk cache, coefficients): paid once per worker, not per point;
 * ``capacity``: the speed-up the machine itself gives two processes, a pure-Python loop on
   two workers of a local cluster against the same loop alone: 2.0 on two free cores, less
-  when the cores are shared (virtual CPUs, other jobs). No sweep can scale beyond it.
+  when the cores are shared (virtual CPUs, other jobs). No sweep can scale beyond it. It is
+  probed before and after the sweeps; *of capacity* is the 2-worker throughput without the
+  cluster start against ``alone``'s times the mean of the two probes.
 
-Usage: python -m benchmarks.sweep_scaling [--points-1d 32] [--points-2d 8]
+Usage: python -m benchmarks.sweep_scaling [--points-1d 128] [--points-2d 8]
 Prints a Markdown table (docs/sweeps.md quotes it).
 """
 
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import shutil
 import statistics
 import tempfile
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from granular_tdgl import run as runner
+from granular_tdgl import sweep as sweep_module
 from granular_tdgl.scene import scene_from_dict
 from granular_tdgl.sweep import sweep
 from granular_tdgl.sweep_schema import sweep_from_dict
@@ -106,32 +115,49 @@ def capacity(n: int = 5_000_000) -> float:
     return 2 * alone / both
 
 
-def measure(label: str, count: int, scratch: Path) -> list[str]:
-    """The table rows of one dimension."""
+@contextmanager
+def one_point_per_task(on: bool) -> Iterator[None]:
+    """Chunks of one point (the engine before chunking) while ``on``."""
+    saved = sweep_module.MAX_CHUNK
+    sweep_module.MAX_CHUNK = 1 if on else saved
+    try:
+        yield
+    finally:
+        sweep_module.MAX_CHUNK = saved
+
+
+def measure(label: str, count: int, scratch: Path) -> tuple[list[str], float, float]:
+    """The table rows of one dimension, the points/s alone and on 2 workers without start."""
     scene, seeds = SCENES[label], list(range(count))
     spec = sweep_from_dict({"scene": scene, "axes": {"initial.seed": seeds}}, scratch)
     base = alone(scene, seeds, scratch)
     rows = [f"| {label} | alone (in process) | {count} | {base:.2f} | – | {count / base:.2f} "
             "| – | – | – |"]  # fmt: skip
-    for workers in (1, 2):
+    rate = math.nan
+    for workers, chunked in ((1, True), (2, False), (2, True)):
         start = cluster_start(workers)
         begun = time.perf_counter()
-        table = sweep(spec, scratch / f"{label}-{workers}", workers=workers, progress=False)
+        with one_point_per_task(not chunked):
+            out = scratch / f"{label}-{workers}-{chunked}"
+            table = sweep(spec, out, workers=workers, progress=False)
         wall = time.perf_counter() - begun
         times = sorted(table["wall_time"])
         first = statistics.mean(times[-workers:]) - statistics.median(times)
         overhead = (workers * (wall - start) - base) / count
+        if chunked:
+            rate = count / (wall - start)
+        engine = f"{workers} worker{'s' * (workers > 1)}" + ("" if chunked else ", 1 point/task")
         rows.append(
-            f"| {label} | {workers} worker{'s' * (workers > 1)} | {count} | {wall:.2f} | "
+            f"| {label} | {engine} | {count} | {wall:.2f} | "
             f"{start:.2f} | {count / wall:.2f} | {count / (wall - start):.2f} | "
             f"{overhead * 1e3:.0f} | {first:.2f} |"
         )
-    return rows
+    return rows, count / base, rate
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--points-1d", type=int, default=32)
+    parser.add_argument("--points-1d", type=int, default=128)
     parser.add_argument("--points-2d", type=int, default=8)
     args = parser.parse_args()
     scratch = Path(tempfile.mkdtemp(prefix="tdgl-sweep-bench-"))
@@ -141,10 +167,27 @@ def main() -> None:
             "points/s without start | overhead ms/point | first point extra s |",
             "|---|---|---|---|---|---|---|---|---|",
         ]
-        lines += measure("1D", args.points_1d, scratch)
-        lines += measure("2D", args.points_2d, scratch)
+        load = os.getloadavg()[0]
+        before = capacity()
+        rates = {}
+        for label, count in (("1D", args.points_1d), ("2D", args.points_2d)):
+            rows, alone_rate, rate = measure(label, count, scratch)
+            lines += rows
+            rates[label] = (alone_rate, rate)
+        after = capacity()
+        probe = (before + after) / 2
         print("\n".join(lines))
-        print(f"\nmachine capacity for two processes: {capacity():.2f}× (2.00 on two free cores)")
+        print(
+            f"\nmachine capacity for two processes: {before:.2f}× before, {after:.2f}× after "
+            f"(2.00 on two free cores); load average (1 min) {load:.1f} at the start, "
+            f"{os.getloadavg()[0]:.1f} at the end"
+        )
+        for label, (alone_rate, rate) in rates.items():
+            print(
+                f"{label}: 2 workers {rate:.1f} points/s without start against "
+                f"{alone_rate:.1f} alone: {rate / alone_rate:.2f}×, "
+                f"{100 * rate / (alone_rate * probe):.0f} % of the capacity"
+            )
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
 
