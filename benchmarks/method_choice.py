@@ -98,12 +98,16 @@ def time_at(points: list[tuple[float, float]], error: float) -> float | None:
     return None
 
 
-def bench(label: str, eq: Any, state: pde.ScalarField, t_end: float, log) -> dict[str, Any]:
-    """Every method at every tolerance on one scene and grid."""
-    for method in (*METHODS, "auto"):  # compile and warm
+def bench(
+    label: str, eq: Any, state: pde.ScalarField, t_end: float, log, methods: tuple[str, ...]
+) -> dict[str, Any]:
+    """Every method at every tolerance on one scene and grid; the reference by ETDRK4,
+    checked by DOP853 (by Lawson8 where DOP853 is not among ``methods``)."""
+    for method in (*methods, "auto"):  # compile and warm
         tdgl.solve(eq, state, 0.05 * t_end, tolerance=1e-6, scheme=method)
     ref = tdgl.solve(eq, state, t_end, tolerance=REFERENCE_TOLERANCE, scheme="etdrk4").data
-    check = tdgl.solve(eq, state, t_end, tolerance=REFERENCE_TOLERANCE, scheme="dop853").data
+    checker = "dop853" if "dop853" in methods else "lawson8"
+    check = tdgl.solve(eq, state, t_end, tolerance=REFERENCE_TOLERANCE, scheme=checker).data
     grid = state.grid
     problem = SpectralProblem(eq, grid.shape, grid.discretization, "spectral")
     if grid.dim == 2:
@@ -111,11 +115,12 @@ def bench(label: str, eq: Any, state: pde.ScalarField, t_end: float, log) -> dic
     row: dict[str, Any] = {
         "label": label,
         "reference_check": rel_l2(check, ref),
+        "checker": checker,
         "stable_step": stable_step(problem.linear0),
         "runs": [],
     }
-    log(f"{label}: references agree to {row['reference_check']:.1e}")
-    for method in (*METHODS, "auto"):
+    log(f"{label}: references agree to {row['reference_check']:.1e} ({checker})")
+    for method in (*methods, "auto"):
         for tol in TOLERANCES:
             wall, data, steps, ran = timed(eq, state, t_end, method, tol)
             run = {"method": method, "tol": tol, "s": wall, "steps": steps, "ran": ran}
@@ -184,7 +189,9 @@ def markdown(
         "",
         f"Machine: {machine()}. {'Quick' if quick else 'Full'} run, {total:.0f} s, load "
         f"average (1 min) {load[0]:.1f} at the start, {load[1]:.1f} at the end. Written by "
-        "`benchmarks/method_choice.py`; the reading is in docs/benchmarks.md.",
+        "`benchmarks/method_choice.py`; the reading is in docs/benchmarks.md. Schemes timed: "
+        + ", ".join(sorted({r["method"] for row in rows for r in row["runs"]}))
+        + ".",
         "",
         "| scene | method | tolerance | ran | wall [s] | steps | rel. L2 error |",
         "|---|---|---|---|---|---|---|",
@@ -211,7 +218,8 @@ def markdown(
             te = times[0]
             ratios = [f"{t / te:.2f}" if te and t else "—" for t in times[1:]]
             lines.append(
-                f"| {row['label']} | {row['stable_step']:.3g} | {row['reference_check']:.1e} | "
+                f"| {row['label']} | {row['stable_step']:.3g} | "
+                f"{row['reference_check']:.1e} ({row['checker']}) | "
                 f"{error:.0e} | {' | '.join(_seconds(t) for t in times)} | "
                 f"{' | '.join(ratios)} |"
             )
@@ -266,6 +274,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="fewer grids (about a minute)")
     parser.add_argument("--out", type=Path, default=None, help="where the table goes")
+    parser.add_argument(
+        "--methods",
+        default=",".join(METHODS),
+        help="the fixed schemes to time, comma-separated (etdrk4 and lawson8 always)",
+    )
     args = parser.parse_args()
     out = output_dir(args.out, args.quick)
     print(f"machine: {machine()}", flush=True)
@@ -275,7 +288,9 @@ def main() -> None:
         print(text, flush=True)
 
     wp = [] if args.quick else work_precision_scenes(log)
-    rows = [bench(*scene, log=log) for scene in scenes(args.quick)]
+    chosen = {*args.methods.split(","), *FIXED}
+    methods = tuple(m for m in METHODS if m in chosen)
+    rows = [bench(*scene, log=log, methods=methods) for scene in scenes(args.quick)]
     path = out / "method_choice_generated.md"
     loads = (load, os.getloadavg()[0])
     path.write_text(markdown(rows, wp, time.perf_counter() - start, args.quick, loads))
