@@ -17,8 +17,10 @@ scenes themselves (:mod:`benchmarks.work_precision.scenes`, full size, py-pde's 
 system, tolerance 1e-6): "auto", ETDRK4 and Lawson8 interleaved run by run, warm, median of
 3, with what "auto" chose.
 
-Run: ``python -m benchmarks.method_choice [--quick] [--out DIR]``; a full run writes
-``docs/method_choice_generated.md``, ``--quick`` (fewer grids) writes into ``./benchmark-out``.
+Run: ``python -m benchmarks.method_choice [--quick] [--out DIR] [--methods etdrk4,lawson8]``;
+a full run writes ``docs/method_choice_generated.md``, ``--quick`` (fewer grids) writes into
+``./benchmark-out``; ``--methods`` leaves out fixed schemes (etdrk4 and lawson8, the ones
+"auto" chooses among, are always timed).
 """
 
 from __future__ import annotations

@@ -16,7 +16,13 @@ is the stiff 1D cubic–quintic target, stated for ≥ 2000 points; (d) the mild
 complex one)."""
 
 
-SCHEME_LABELS = {"etdrk4": "ETDRK4", "etd35": "ETD(3,5)", "dop853": "DOP853", "lawson8": "Lawson8"}
+SCHEME_LABELS = {
+    "auto": "auto",
+    "etdrk4": "ETDRK4",
+    "etd35": "ETD(3,5)",
+    "dop853": "DOP853",
+    "lawson8": "Lawson8",
+}
 
 
 FFTS_PER_STEP_TARGET, STEP_FFT_RATIO_TARGET = 10.0, 1.5

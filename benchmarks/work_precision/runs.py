@@ -12,7 +12,6 @@ import pde
 
 import tdgl
 from tdgl.core.solver import SpectralSolver
-from tdgl.core.stepping import DEFAULT
 from tdgl.core.transforms import Transforms
 
 from .scenes import Scene
@@ -50,7 +49,7 @@ def num(x, fmt="{:.3g}"):
 
 
 def run_etdrk4(
-    scene: Scene, state, tol, symbols, repeats, fixed_dt=None, method=DEFAULT, workers=1
+    scene: Scene, state, tol, symbols, repeats, fixed_dt=None, method="etdrk4", workers=1
 ):
     """Solve with the spectral solver and a scheme (the py-pde interface, without trackers);
     ``info`` has its counters (steps, transforms, ...)."""
@@ -63,7 +62,7 @@ def run_etdrk4(
             symbols=symbols,
             t_span=scene.t_range,
             adaptive=fixed_dt is None,
-            method=method,
+            scheme=method,
             fft_workers=workers,
         )
         stepper = solver.make_stepper(state, dt=fixed_dt)
@@ -127,7 +126,7 @@ def stable_dt(scene: Scene, n: int) -> float:
     return 2.0 / lam
 
 
-def fft_time_ratio(scene: Scene, state, rep: int, method: str = DEFAULT) -> dict[str, float]:
+def fft_time_ratio(scene: Scene, state, rep: int, method: str = "etdrk4") -> dict[str, float]:
     """Time per step of a scheme against the time of the FFTs it does, measured back to back
     (the same backend; the count is the solver's own)."""
     shape = state.data.shape

@@ -165,10 +165,11 @@ def make_scenes(quick: bool) -> dict[str, Scene]:
 
 
 OURS = {
-    "a": ("etdrk4", "etd35"),
-    "b": ("etdrk4", "etd35"),
-    "c": ("etdrk4", "etd35", "lawson8"),
-    "d": ("etdrk4", "etd35", "dop853", "lawson8"),
+    "a": ("auto", "etdrk4", "etd35"),
+    "b": ("auto", "etdrk4", "etd35"),
+    "c": ("auto", "etdrk4", "etd35", "lawson8"),
+    "d": ("auto", "etdrk4", "etd35", "dop853", "lawson8"),
 }
-"""Our schemes in comparison (1), per scene: the explicit ones only where the problem is mildly
-stiff (DOP853 needs 30 s per run at (a)'s 2048 points: benchmarks/method_choice.py)."""
+"""Our schemes in comparison (1), per scene: the default "auto" first, the explicit ones only
+where the problem is mildly stiff (DOP853 needs 30 s per run at (a)'s 2048 points:
+benchmarks/method_choice.py)."""
