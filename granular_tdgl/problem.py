@@ -10,6 +10,7 @@ it is passed to the solver as ``stop_amplitude`` and ends the run as a result
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -21,7 +22,7 @@ import pde
 from tdgl.core.errors import IllPosedError
 from tdgl.core.hybrid import HybridTDGL
 from tdgl.core.layering import LayeringTDGL
-from tdgl.core.stepping import SCHEMES
+from tdgl.core.stepping import scheme_arrays
 from tdgl.core.wellposedness import plan_hybrid
 
 from .reconstruct import Carrier, refinement
@@ -107,14 +108,23 @@ def build(scene: TDGLScene, guard: Callable[[Estimate], None] | None = None) -> 
     if eq.has_hybrid_terms:
         _settle_wellposedness(problem)
     if scene.model.kind == "granular":  # what the hydrodynamics says here, beside the paper
-        from coefficients import GranularShear
-
-        from .compare.verdict import point_line
-
         m = scene.model
-        flow = GranularShear(e=m.e, nu0=m.nu0, eps=m.eps, g=m.g, transport=m.transport)
-        notes.append(point_line(flow, carrier.q_c))
+        notes.append(hydro_line(m.e, m.nu0, m.eps, m.g, m.transport, float(carrier.q_c)))
     return problem
+
+
+@functools.lru_cache(maxsize=64)
+def hydro_line(e: float, nu0: float, eps: float, g: str, transport: str, q: float) -> str:
+    """The note of what the hydrodynamics says at this granular point
+    (:func:`granular_tdgl.compare.verdict.point_line`), kept per process: it costs a
+    hydrodynamic reduction (about 60 ms), the same for every point of a sweep over seeds,
+    grids or times."""
+    from coefficients import GranularShear
+
+    from .compare.verdict import point_line
+
+    flow = GranularShear(e=e, nu0=nu0, eps=eps, g=g, transport=transport)
+    return point_line(flow, q)
 
 
 def resource_estimate(scene: TDGLScene, carrier: Carrier | None) -> Estimate:
@@ -128,7 +138,7 @@ def resource_estimate(scene: TDGLScene, carrier: Carrier | None) -> Estimate:
         factor = refinement(points[-1], zeta_length, carrier.q_c,
                             scene.output.points_per_wavelength)  # fmt: skip
         refined = float(math.prod(points)) * factor
-    arrays = SCHEMES[scene.solver.scheme].arrays
+    arrays = scheme_arrays(scene.solver.scheme)
     return estimate(points, frames, refined, plots=scene.output.plots, scheme_arrays=arrays)
 
 

@@ -6,6 +6,8 @@ off) and returns the table row. A scene value that is invalid at this point (``S
 exception propagates, so that Dask re-runs the task (``retries``) and the engine records it.
 The run's modules are imported by the task, on the worker: loading a sweep file does not pay
 for them.
+:func:`run_points` runs a chunk of points, of any kind, as one task (the scheduler's round
+trip is paid once per chunk).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import math
 import shutil
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -78,6 +81,19 @@ def run_point(data: dict[str, Any], keep: str, directory: str) -> dict[str, Any]
             shutil.rmtree(scratch, ignore_errors=True)
         row["wall_time"] = time.perf_counter() - begun
     return row
+
+
+def run_points(
+    task: Callable[[dict[str, Any], str, str], dict[str, Any]],
+    datas: list[dict[str, Any]],
+    keep: str,
+    directories: list[str],
+) -> list[dict[str, Any]]:
+    """Run a chunk of points one after the other in this process (one Dask task) and return
+    their rows, in order: ``task`` (the kind's task, :attr:`granular_tdgl.sweep_kinds.
+    PointKind.task`) of each; what the points share, such as the hydrodynamic note of their
+    model, is computed once per process."""
+    return [task(d, keep, directory) for d, directory in zip(datas, directories, strict=True)]
 
 
 def _results(

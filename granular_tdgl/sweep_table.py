@@ -2,10 +2,10 @@
 
 Columns: ``index``, one per axis (named by its dotted key), ``seed`` (unless an axis sets
 it), then the results of the sweep's kind of point (:attr:`Sweep.results
-<granular_tdgl.sweep_schema.Sweep.results>`). Every row is written and flushed when its
-point finishes, so an interrupted sweep leaves a complete table of what ran; at the end the
-rows are rewritten sorted by index (:func:`finish`), so the file does not depend on the order
-of completion.
+<granular_tdgl.sweep_schema.Sweep.results>`). The rows of a chunk of points are written and
+flushed when the chunk finishes, so an interrupted sweep leaves a complete table of what ran;
+at the end the rows are rewritten sorted by index (:func:`finish`), so the file does not
+depend on the order of completion.
 """
 
 from __future__ import annotations
@@ -36,14 +36,14 @@ def done(path: Path) -> set[int]:
         return {int(row["index"]) for row in csv.DictReader(f) if row.get("index")}
 
 
-def append(path: Path, names: list[str], row: dict[str, Any]) -> None:
-    """Append one row (the header first if the file is new) and flush it to disk."""
+def append(path: Path, names: list[str], rows: list[dict[str, Any]]) -> None:
+    """Append rows (the header first if the file is new) in one write and flush them."""
     new = not path.is_file() or path.stat().st_size == 0
     with path.open("a", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=names)
         if new:
             writer.writeheader()
-        writer.writerow({k: _cell(row.get(k)) for k in names})
+        writer.writerows({k: _cell(row.get(k)) for k in names} for row in rows)
         f.flush()
 
 
