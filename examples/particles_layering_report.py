@@ -174,7 +174,14 @@ def write_table(path, ens, fits, rates, grains_band: BandShape, bands, runs) -> 
             + " | ".join(cells)
             + " |"
         )
+    boundary = ens.profiles[:, ens.strain >= layering.START].mean(axis=(0, 1))
+    edge = max(1, round(5.0 / ens.height * boundary.size))
+    near = np.concatenate((boundary[:edge], boundary[-edge:])).mean()
     lines += [
+        "",
+        f"Mean ν over every sample after strain {layering.START:g} and every seed, not centred: "
+        f"{near:.3f} within 5 d of the Lees–Edwards boundary (y = 0 ≡ L_y), "
+        f"{boundary[edge:-edge].mean():.3f} elsewhere.",
         "",
         "Late state (the last 20 % of the strain, each profile centred on its band):",
         "",
@@ -224,9 +231,9 @@ def figure(path, ens, fits, closures, late, bands) -> None:
         xlabel="k d (k = 2πm/L_y)",
         ylabel="10³ σ per unit strain",
         ylim=(-3.0, 4.0),
-        title="growth rates: grains against the hydrodynamics (1 − e² literal)",
+        title="σ(k): grains, and the hydrodynamics with 1 − e²",
     )
-    ax[0, 1].legend(fontsize=7, ncols=2, loc="lower left")
+    ax[0, 1].legend(fontsize=7, ncols=2, loc="upper center", bbox_to_anchor=(0.5, -0.12))
     seed0 = smoothed(ens.profiles[0])
     image = ax[1, 0].imshow(
         seed0.T,
@@ -239,16 +246,23 @@ def figure(path, ens, fits, closures, late, bands) -> None:
     ax[1, 0].set(xlabel="strain γ̇t", ylabel="y/d", title="grains, seed 0: ν(y, γ)")
     y = (np.arange(late.size) + 0.5) * ens.height / late.size
     ax[1, 1].plot(y, late, "k", label="grains (late, centred, seed mean)")
+    boundary = ens.profiles[:, ens.strain >= layering.START].mean(axis=(0, 1))
+    ax[1, 1].plot(
+        y,
+        boundary,
+        color="0.55",
+        label="grains, every sample, not centred (y = 0: the LE boundary)",
+    )
     for (label, mode), (yh, nu, _, _) in bands.items():
         shift = ens.height / 2 - band_shape(nu, ens.height, smoothing=1).centre
         ax[1, 1].plot((yh + shift) % ens.height, nu, ".", ms=2, label=f"hydro {label}, m = {mode}")
     ax[1, 1].set(
         xlabel="y/d (each state centred on its band)",
         ylabel="area fraction ν",
-        title=f"late state: grains at strain {ens.strain[-1]:g} against the steady bands",
+        title=f"grains at strain {ens.strain[-1]:g}; steady bands",
         ylim=(0.2, 1.0),
     )
-    ax[1, 1].legend(fontsize=7, loc="upper left")
+    ax[1, 1].legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12))
     fig.suptitle(
         f"Layering in grains: frictionless disks, e = {ens.e}, ν0 = {ens.nu0}, "
         f"{ens.width:.3g} × {ens.height:.3g} d, N = {ens.particles}, "
