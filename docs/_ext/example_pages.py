@@ -30,6 +30,8 @@ PICTURES = {
         "figures/layering_growth_generic.png",
     ],
     "particles_closures": [],
+    "particles_layering": [],
+    "particles_layering_report": ["figures/particles_layering.png"],
     "readme_snippet": [],
     "shear_bands_2d": ["figures/shear_bands_2d.png"],
     "shearing_box_2d": ["figures/shearing_box_2d.png"],
@@ -47,6 +49,10 @@ page's own folder ({out}); the pictures they write there are shown."""
 NOTES = {
     "particles_closures": "It writes the table [particles_closures_generated.md]"
     "(../../particles_closures_generated.md) (hours of LAMMPS runs; not run here).",
+    "particles_layering": "One seed of the sheared column, about 1 s of one core per unit "
+    "strain ([particles.md](../../particles.md)); not run here.",
+    "particles_layering_report": "It reads the runs of `particles_layering.py` and writes "
+    "[particles_layering_generated.md](../../particles_layering_generated.md); not run here.",
     "sweep_layering_nu0": "It reads the `sweep.csv` of `granular-tdgl sweep "
     "examples/sweeps/layering_nu0.toml` ([sweeps.md](../../sweeps.md)).",
 }
