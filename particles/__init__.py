@@ -4,6 +4,9 @@ theory's closures against.
 * :mod:`particles.engine` — LAMMPS loaded from the optional ``[particles]`` extra;
 * :mod:`particles.contact` — Hookean contacts with a given restitution;
 * :mod:`particles.shear` — :class:`UniformShear`, the Lees–Edwards run in blocks;
+* :mod:`particles.column` — :class:`~particles.column.ShearedColumn`, the same run in a box
+  tall along the gradient, sampling the density's modes and profile (the layering
+  instability);
 * :mod:`particles.sampling` — equilibration and block-averaged error bars;
 * :mod:`particles.units` — grains and the paper in one set of units, and each closure's
   prediction.
