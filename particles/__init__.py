@@ -15,18 +15,23 @@ Imports :mod:`coefficients` and :mod:`foundation` only (never :mod:`tdgl` or :mo
 LAMMPS is imported only when a run starts.
 """
 
+from .column import BandShape, ColumnSample, ShearedColumn, band_shape
 from .contact import HookeanContact
 from .sampling import Estimate, block_mean, equilibrated
 from .shear import ShearBlock, Uniformity, UniformShear
 from .units import Prediction, predict
 
 __all__ = [
+    "BandShape",
+    "ColumnSample",
     "Estimate",
     "HookeanContact",
     "Prediction",
     "ShearBlock",
+    "ShearedColumn",
     "UniformShear",
     "Uniformity",
+    "band_shape",
     "block_mean",
     "equilibrated",
     "predict",
