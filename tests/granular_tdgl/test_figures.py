@@ -216,7 +216,7 @@ def _particles_closures(module: ModuleType, out: Path) -> None:
     for point in spec.points():
         results = spec.kind.task(spec.scene_data(point), "summary", str(out / "p"))
         row = {"index": point.index, **point.values, **results}
-        sweep_table.append(table, sweep_table.columns(spec), row)
+        sweep_table.append(table, sweep_table.columns(spec), [row])
     plot_table(sweep_table.finish(table), spec, out / "sweep.png")
     module.main([str(table.parent), "--sweep", str(path), "--out", str(out / "t.md"),
                  "--figures", str(out)])  # fmt: skip
