@@ -207,8 +207,16 @@ class UniformShear:
         if self._lmp is None:
             self._lmp = self._start()
         lmp = self._lmp
-        while self._strain + 0.5 * self.block_strain < strain:
-            lmp.command(f"run {self.steps_per_block}")
+        count = max(0, round((strain - self._strain) / self.block_strain))
+        first = int(lmp.extract_global("ntimestep"))
+        span = f"start {first} stop {first + count * self.steps_per_block}"
+        for block in range(count):
+            # One run in pieces: a run's set-up computes forces with the ghost images across
+            # the Lees–Edwards boundary still lacking their velocity shift γ̇L_y (LAMMPS
+            # 2025.7), so only the first piece of a call has a set-up; start/stop keep fix
+            # deform's tilt going over the pieces.
+            tail = "" if block == 0 else " pre no post no"
+            lmp.command(f"run {self.steps_per_block} {span}{tail}")
             self._strain += self.block_strain
             yield self._block(lmp)
 

@@ -63,3 +63,26 @@ def test_a_column_samples_its_density_modes_and_profile() -> None:
     np.testing.assert_allclose(sample.modes, spectrum, atol=2e-3)
     noise = np.sqrt(sample.temperature / (column.particles / 8))
     assert np.sqrt(np.mean(sample.flow**2)) < 3.0 * noise < 0.1 * column.height
+
+
+@pytest.mark.slow
+def test_the_shear_goes_on_over_the_pieces_of_a_run() -> None:
+    """The blocks of a call are one LAMMPS run in pieces (one set-up): the box's tilt after
+    each block is γ̇t·L_y up to the whole multiples of L_x that the flips take off, within
+    [−L_x/2, L_x/2], over two calls."""
+    pytest.importorskip("lammps")
+    from particles import UniformShear
+
+    shear = UniformShear(0.9, 0.3, particles=64, aspect=3.0, block_strain=0.1, seed=2)
+    tilts, strains = [], []
+    try:
+        for target in (0.3, 0.6):
+            for block in shear.blocks(target):
+                strains.append(block.strain)
+                tilts.append(shear._lmp.extract_box()[2])
+    finally:
+        shear.close()
+    np.testing.assert_allclose(strains, np.arange(1, 7) * 0.1)
+    flips = (np.array(strains) * shear.ly - np.array(tilts)) / shear.lx
+    np.testing.assert_allclose(flips, np.round(flips), atol=1e-9)
+    assert np.all(np.abs(tilts) <= shear.lx / 2 * (1 + 1e-12))
