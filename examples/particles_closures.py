@@ -188,14 +188,20 @@ def _grains(ax: Any, rows: pd.DataFrame, q: str, **style: Any) -> None:
                     capsize=2, zorder=3, label=label, **style)  # fmt: skip
 
 
-def plot_temperature(data: pd.DataFrame, spec: Sweep, path: Path) -> Path:
-    """T/(m γ̇² d²) against ν0, a panel per e: the grains and every closure's curve."""
+def panels_per_e(data: pd.DataFrame) -> tuple[list[float], Any, dict[str, Any]]:
+    """The restitutions of the table (largest first), a figure and a panel per e (keys "0",
+    "1", …; up to five, in two rows)."""
     values = sorted(data["e"].unique(), reverse=True)
     fig = figures.new_figure(10.0, 6.4)
     layout = (
         [["0", "1", "2"], ["3", "4", "."]] if len(values) > 3 else [list("012")[: len(values)]]
     )
-    panels = fig.subplot_mosaic(layout)
+    return values, fig, fig.subplot_mosaic(layout)
+
+
+def plot_temperature(data: pd.DataFrame, spec: Sweep, path: Path) -> Path:
+    """T/(m γ̇² d²) against ν0, a panel per e: the grains and every closure's curve."""
+    values, fig, panels = panels_per_e(data)
     nu = np.linspace(0.8 * data["nu0"].min(), 0.72, 91)
     for k, e in enumerate(values):
         ax = panels[str(k)]
@@ -221,12 +227,7 @@ def plot_temperature(data: pd.DataFrame, spec: Sweep, path: Path) -> Path:
 
 def plot_ratio(data: pd.DataFrame, spec: Sweep, path: Path) -> Path:
     """Each closure's T over the grains' at every uniform point, a panel per e: the verdict."""
-    values = sorted(data["e"].unique(), reverse=True)
-    fig = figures.new_figure(10.0, 6.4)
-    layout = (
-        [["0", "1", "2"], ["3", "4", "."]] if len(values) > 3 else [list("012")[: len(values)]]
-    )
-    panels = fig.subplot_mosaic(layout)
+    values, fig, panels = panels_per_e(data)
     for k, e in enumerate(values):
         ax = panels[str(k)]
         rows = data[(data["e"] == e) & data["uniform"]]

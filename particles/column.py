@@ -25,7 +25,7 @@ import numpy as np
 
 from foundation.checks import integer_at_least, real_scalar
 
-from .shear import UniformShear
+from .shear import UniformShear, layer_mean
 
 MODES = 8
 """Fourier modes n_1 … n_M of the density along y sampled after each block."""
@@ -138,19 +138,15 @@ class ShearedColumn:
         """The column's density modes and profile now (the run must have started)."""
         sy = self.shear.fractional_positions()[:, 1]
         m = np.arange(1, self.modes + 1)[:, None]
-        modes = np.exp(-2j * np.pi * m * sy).mean(axis=1)
-        layer = np.minimum((sy * self.layers).astype(int), self.layers - 1)
-        counts = np.bincount(layer, minlength=self.layers)
-        sums = np.bincount(
-            layer, weights=self.shear.peculiar_velocities()[:, 0], minlength=self.layers
+        counts = np.bincount(
+            np.minimum((sy * self.layers).astype(int), self.layers - 1), minlength=self.layers
         )
-        cell = self.width * self.height / self.layers
         return ColumnSample(
             strain=strain,
             temperature=temperature,
-            modes=modes,
-            profile=counts * (math.pi / 4.0) / cell,
-            flow=np.divide(sums, counts, out=np.zeros(self.layers), where=counts > 0),
+            modes=np.exp(-2j * np.pi * m * sy).mean(axis=1),
+            profile=counts * (math.pi / 4.0) / (self.width * self.height / self.layers),
+            flow=layer_mean(sy, self.shear.peculiar_velocities()[:, 0], self.layers),
         )
 
     def close(self) -> None:

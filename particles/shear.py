@@ -262,22 +262,18 @@ class UniformShear:
     def fractional_positions(self) -> np.ndarray:
         """The disks' positions in the box's fractional coordinates (s_x, s_y) ∈ [0, 1)²,
         s_y = (y − y_lo)/L_y along the gradient, s_x along the sheared cell (shape (N, 2))."""
-        if self._lmp is None:
-            msg = "the run has not started: call blocks() or run() first"
-            raise RuntimeError(msg)
-        return self._fractional(self._lmp)
+        return self._fractional(self._running())
 
     def peculiar_velocities(self) -> np.ndarray:
         """The disks' velocities relative to the imposed shear, v − γ̇(y − y_lo)e_x, in units
         of γ̇d (shape (N, 2))."""
+        return self._peculiar(self._running())
+
+    def _running(self) -> object:
         if self._lmp is None:
             msg = "the run has not started: call blocks() or run() first"
             raise RuntimeError(msg)
-        lmp = self._lmp
-        x = np.array(lmp.numpy.extract_atom("x")[: self.particles, :2])
-        v = np.array(lmp.numpy.extract_atom("v")[: self.particles, :2])
-        v[:, 0] -= self.shear_rate * (x[:, 1] - lmp.extract_box()[0][1])
-        return v / self.shear_rate
+        return self._lmp
 
     def _fractional(self, lmp: object) -> np.ndarray:
         x = np.array(lmp.numpy.extract_atom("x")[: self.particles, :2])
@@ -286,10 +282,13 @@ class UniformShear:
         sx = (x[:, 0] - xlo - tilt * sy) / (xhi - xlo)
         return np.column_stack((sx % 1.0, sy % 1.0))
 
-    def _uniformity(self, lmp: object) -> Uniformity:
+    def _peculiar(self, lmp: object) -> np.ndarray:
         x = np.array(lmp.numpy.extract_atom("x")[: self.particles, :2])
-        v = np.array(lmp.numpy.extract_atom("v")[: self.particles, 0])
-        ylo = lmp.extract_box()[0][1]
+        v = np.array(lmp.numpy.extract_atom("v")[: self.particles, :2])
+        v[:, 0] -= self.shear_rate * (x[:, 1] - lmp.extract_box()[0][1])
+        return v / self.shear_rate
+
+    def _uniformity(self, lmp: object) -> Uniformity:
         sx, sy = self._fractional(lmp).T
         m = np.arange(1, MODES + 1)[:, None]
         n = self.particles
@@ -299,12 +298,17 @@ class UniformShear:
                 np.abs(np.exp(2j * np.pi * m * sy).sum(axis=1)) ** 2 / n,
             ]
         )
-        layer = np.minimum((sy * PROFILE_BINS).astype(int), PROFILE_BINS - 1)
-        departure = (v - self.shear_rate * (x[:, 1] - ylo)) / self.shear_rate
-        counts = np.bincount(layer, minlength=PROFILE_BINS)
-        sums = np.bincount(layer, weights=departure, minlength=PROFILE_BINS)
-        profile = np.divide(sums, counts, out=np.zeros(PROFILE_BINS), where=counts > 0)
+        profile = layer_mean(sy, self._peculiar(lmp)[:, 0], PROFILE_BINS)
         return Uniformity(density_modes=modes, velocity_profile=profile)
+
+
+def layer_mean(sy: np.ndarray, values: np.ndarray, layers: int) -> np.ndarray:
+    """The mean of ``values`` over the disks in each of ``layers`` equal layers of the
+    fractional height s_y ∈ [0, 1) (zero in an empty layer)."""
+    layer = np.minimum((sy * layers).astype(int), layers - 1)
+    counts = np.bincount(layer, minlength=layers)
+    sums = np.bincount(layer, weights=values, minlength=layers)
+    return np.divide(sums, counts, out=np.zeros(layers), where=counts > 0)
 
 
 def contact_value(r: np.ndarray, g: np.ndarray) -> float:

@@ -19,16 +19,15 @@ import numpy as np
 from particles.column import ColumnSample, ShearedColumn
 
 from ..lock import output_lock
+from . import check
 from .tables import header
 
 
 def provenance(column: ShearedColumn) -> list[str]:
-    """How the files were made."""
-    s = column.shear
+    """How the files were made: the particle check's lines (:func:`.check.provenance`) and
+    what the columns hold."""
     return [
-        "particles.ShearedColumn (LAMMPS, frictionless Hookean disks, Lees-Edwards)",
-        f"e = {s.e}, nu0 = {s.nu0}, particles = {s.particles}, seed = {s.seed}, "
-        f"stiffness = {s.stiffness:g} (k_n d^2/T_s), box {s.lx:.6g} x {s.ly:.6g} d",
+        *check.provenance(column.shear),
         "n_m = mean_j exp(-2 pi i m y_j/L_y); T in m gamma_dot^2 d^2; profile: area fraction "
         f"in {column.layers} layers of y from the bottom",
     ]
